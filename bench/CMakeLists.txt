@@ -1,0 +1,10 @@
+# Benchmarks: bench_<what>.cpp -> neumann-bench-<what>, linked against every layer.
+file(GLOB NEU_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(src ${NEU_BENCH_SOURCES})
+  get_filename_component(stem ${src} NAME_WE)
+  string(REPLACE "bench_" "" what ${stem})
+  string(REPLACE "_" "-" what ${what})
+  add_executable(neumann-bench-${what} ${src})
+  target_link_libraries(neumann-bench-${what} PRIVATE neu_integrators neu_accel neu_io neumann_warnings)
+  set_target_properties(neumann-bench-${what} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endforeach()

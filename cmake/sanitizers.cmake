@@ -1,0 +1,5 @@
+# NEU_SANITIZE=ON: ASan + UBSan on every target, failing on the first report.
+if(NEU_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()

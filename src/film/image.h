@@ -1,0 +1,19 @@
+// A linear RGB float image in row-major order, top row first. Readers and writers live in image_io.h.
+#pragma once
+#include <vector>
+#include "math/spectrum.h"
+
+namespace neumann {
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<Spectrum> pixels;  // width * height, (0, 0) is the top-left pixel
+
+    Image() = default;
+    Image(int w, int h, Spectrum fill = {}) : width(w), height(h), pixels(size_t(w) * size_t(h), fill) {}
+    Spectrum& at(int x, int y) { return pixels[size_t(y) * size_t(width) + size_t(x)]; }
+    const Spectrum& at(int x, int y) const { return pixels[size_t(y) * size_t(width) + size_t(x)]; }
+    bool empty() const { return pixels.empty(); }
+};
+
+}  // namespace neumann

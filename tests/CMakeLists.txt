@@ -1,0 +1,29 @@
+# One GoogleTest binary per test folder, linked against its layer; ctest labels: unit, stat, slow.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(neu_add_test_folder folder layer)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${srcs})
+  target_link_libraries(${target} PRIVATE ${layer} neumann_warnings GTest::gtest GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    NEU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEU_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 120
+                       PROPERTIES LABELS ${folder})
+endfunction()
+
+neu_add_test_folder(core neu_core)
+neu_add_test_folder(accel neu_accel)
+neu_add_test_folder(io neu_io)
+neu_add_test_folder(materials neu_materials)
+neu_add_test_folder(samplers neu_samplers)
+neu_add_test_folder(lights neu_lights)
+neu_add_test_folder(film neu_film)
+neu_add_test_folder(scene neu_scene)
+neu_add_test_folder(integrators neu_integrators)
+neu_add_test_folder(app neu_integrators)
