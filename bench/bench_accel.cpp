@@ -1,0 +1,414 @@
+// Benchmark of the acceleration structures against each other and against Embree in the same
+// process: build time, memory, SAH cost and closest/any-hit throughput on primary, diffuse-bounce
+// and shadow rays, with every structure's hits checked against the first one listed.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+#include "accel/accel.h"
+#include "core/diagnostics.h"
+#include "core/parallel.h"
+#include "math/frame.h"
+#include "math/rng.h"
+#include "math/warps.h"
+#include "scene/loaders/mesh_loader.h"
+
+using namespace neumann;
+
+namespace {
+
+constexpr int k_exit_usage = 2;
+
+struct Options {
+    std::string mesh;
+    long generate = 0;
+    std::vector<std::string> accels = {"bvh", "embree"};
+    std::vector<std::string> ray_sets = {"primary", "diffuse", "shadow"};
+    int threads = 0;
+    int repeat = 3;
+    int resolution = 1024;
+    bool json = false;
+    std::string rays_file, hits_out;
+};
+
+[[noreturn]] void usage_error(const std::string& msg) {
+    std::fprintf(stderr, "neumann-bench-accel: %s\n", msg.c_str());
+    std::fprintf(stderr,
+                 "usage: neumann-bench-accel --mesh FILE.obj|FILE.ply | --generate N\n"
+                 "       [--accel bvh,bvh-sbvh,kdtree,embree,bruteforce] [--rays primary,diffuse,shadow]\n"
+                 "       [--threads N] [--repeat R] [--resolution W] [--json]\n"
+                 "       [--rays-file RAYS.bin --hits-out HITS.bin]\n");
+    std::exit(k_exit_usage);
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+    std::vector<std::string> out;
+    size_t start = 0;
+    while (start <= s.size()) {
+        const size_t comma = s.find(',', start);
+        const std::string item = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (!item.empty()) out.push_back(item);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    return out;
+}
+
+long parse_int(const std::string& flag, const std::string& v, long lo, long hi) {
+    char* end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != 0 || x < lo || x > hi)
+        usage_error(flag + " expects an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+    return x;
+}
+
+Options parse_args(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) usage_error("missing value after " + a);
+            return argv[++i];
+        };
+        if (a == "--mesh") o.mesh = value();
+        else if (a == "--generate") o.generate = parse_int(a, value(), 1, 100'000'000);
+        else if (a == "--accel") o.accels = split_list(value());
+        else if (a == "--rays") o.ray_sets = split_list(value());
+        else if (a == "--threads") o.threads = int(parse_int(a, value(), 0, 4096));
+        else if (a == "--repeat") o.repeat = int(parse_int(a, value(), 1, 1000));
+        else if (a == "--resolution") o.resolution = int(parse_int(a, value(), 1, 16384));
+        else if (a == "--json") o.json = true;
+        else if (a == "--rays-file") o.rays_file = value();
+        else if (a == "--hits-out") o.hits_out = value();
+        else if (a == "--help" || a == "-h") usage_error("help requested");
+        else usage_error("unknown argument '" + a + "'");
+    }
+    if (o.mesh.empty() == (o.generate == 0)) usage_error("give exactly one of --mesh FILE or --generate N");
+    if (o.accels.empty()) usage_error("--accel needs at least one structure");
+    for (const std::string& name : o.accels) {
+        AccelKind k;
+        if (!parse_accel_kind(name, k)) usage_error("unknown structure '" + name + "' (bvh, bvh-sbvh, kdtree, embree, bruteforce)");
+    }
+    for (const std::string& r : o.ray_sets)
+        if (r != "primary" && r != "diffuse" && r != "shadow") usage_error("unknown ray set '" + r + "' (primary, diffuse, shadow)");
+    if (!o.hits_out.empty() && o.rays_file.empty()) usage_error("--hits-out needs --rays-file");
+    return o;
+}
+
+/// A bumpy closed sphere of about n triangles, for the scaling curves beyond the scanned meshes.
+TriangleMesh generated_mesh(long n) {
+    TriangleMesh m;
+    const int rings = std::max(4, int(std::sqrt(double(n) / 4)));
+    const int segments = std::max(8, int(double(n) / (2.0 * rings)));
+    auto radius = [](float th, float ph) { return 1 + 0.08f * std::sin(9 * th) * std::cos(7 * ph) + 0.03f * std::sin(31 * th + 17 * ph); };
+    m.positions.push_back({0, 1, 0});
+    for (int i = 1; i < rings; ++i) {
+        const float th = pi * float(i) / float(rings);
+        for (int j = 0; j < segments; ++j) {
+            const float ph = two_pi * float(j) / float(segments), r = radius(th, ph);
+            m.positions.push_back({r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph)});
+        }
+    }
+    m.positions.push_back({0, -1, 0});
+    const uint32_t south = uint32_t(m.positions.size() - 1);
+    auto ring = [&](int i, int j) { return uint32_t(1 + (i - 1) * segments + (j % segments)); };
+    for (int j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j + 1), ring(1, j)});
+    for (int i = 1; i < rings - 1; ++i)
+        for (int j = 0; j < segments; ++j) {
+            m.indices.insert(m.indices.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j)});
+            m.indices.insert(m.indices.end(), {ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)});
+        }
+    for (int j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {south, ring(rings - 1, j), ring(rings - 1, j + 1)});
+    return m;
+}
+
+// --- ray sets ---------------------------------------------------------------------------------
+
+/// Pinhole camera framing the bounding box: looks at the centre from the +z, slightly raised side
+/// (all shared models are Y-up), 45 degree vertical field of view, one ray per pixel centre.
+std::vector<Ray> primary_rays(const Bounds3f& b, int res) {
+    const Vec3f c = b.center();
+    const float radius = 0.5f * length(b.diagonal());
+    const float fov = radians(45.0f), dist = radius / std::sin(fov / 2);
+    const Vec3f eye = c + normalize(Vec3f{0.35f, 0.3f, 1.0f}) * dist;
+    const Vec3f fwd = normalize(c - eye), right = normalize(cross(fwd, {0, 1, 0})), up = cross(right, fwd);
+    const float h = std::tan(fov / 2);
+    std::vector<Ray> rays(size_t(res) * size_t(res));
+    for (int y = 0; y < res; ++y)
+        for (int x = 0; x < res; ++x) {
+            const float sx = (2 * (float(x) + 0.5f) / float(res) - 1) * h, sy = (1 - 2 * (float(y) + 0.5f) / float(res)) * h;
+            rays[size_t(y) * size_t(res) + size_t(x)] = {eye, normalize(fwd + right * sx + up * sy)};
+        }
+    return rays;
+}
+
+struct SurfacePoint {
+    Vec3f p, n;   // n: geometric normal, unit, facing the incoming ray
+    Vec3f error;  // per-axis bound on the rounding of p
+};
+
+SurfacePoint surface_point(const TriangleMesh& m, const Ray& r, const Hit& h) {
+    const Vec3f p0 = m.positions[m.indices[3 * size_t(h.prim)]], p1 = m.positions[m.indices[3 * size_t(h.prim) + 1]],
+                p2 = m.positions[m.indices[3 * size_t(h.prim) + 2]];
+    const float b0 = 1 - h.u - h.v;
+    SurfacePoint s;
+    // Barycentric interpolation is accurate to gamma(7) of the summed magnitudes (pbrt-v3, 3.9.4).
+    s.p = p0 * b0 + p1 * h.u + p2 * h.v;
+    s.error = (abs(p0 * b0) + abs(p1 * h.u) + abs(p2 * h.v)) * gamma_bound(7);
+    s.n = normalize(cross(p1 - p0, p2 - p0));
+    if (dot(s.n, r.d) > 0) s.n = -s.n;
+    return s;
+}
+
+/// Moves p off the surface along the normal by more than its rounding error, to the side of w.
+Vec3f offset_origin(const SurfacePoint& s, const Vec3f& w) {
+    const float d = dot(abs(s.n), s.error) * 4 + 1e-30f;
+    Vec3f off = s.n * d;
+    if (dot(w, s.n) < 0) off = -off;
+    Vec3f o = s.p + off;
+    for (int a = 0; a < 3; ++a) o[a] = off[a] > 0 ? next_float_up(o[a]) : (off[a] < 0 ? next_float_down(o[a]) : o[a]);
+    return o;
+}
+
+struct RaySets {
+    std::vector<Ray> primary, diffuse, shadow;
+};
+
+RaySets make_ray_sets(const TriangleMesh& m, const Accel& reference, int res) {
+    RaySets s;
+    const Bounds3f b = reference.bounds();
+    s.primary = primary_rays(b, res);
+    std::vector<Hit> hits(s.primary.size());
+    std::vector<uint8_t> hit_flag(s.primary.size());
+    parallel_for(0, int64_t(s.primary.size()), [&](int64_t i) {
+        hit_flag[size_t(i)] = reference.intersect(s.primary[size_t(i)], hits[size_t(i)]);
+    }, 1024);
+    const Vec3f light{b.center().x, b.hi.y + 0.5f * (b.hi.y - b.lo.y) + 1e-3f * length(b.diagonal()), b.center().z};
+    for (size_t i = 0; i < s.primary.size(); ++i) {
+        if (!hit_flag[i]) continue;
+        const SurfacePoint sp = surface_point(m, s.primary[i], hits[i]);
+        Pcg32 rng = Pcg32::stream(0x5eed, i);
+        const Vec3f local = square_to_cosine_hemisphere({rng.next_float(), rng.next_float()});
+        const Vec3f wi = Frame(sp.n).to_world(local);
+        s.diffuse.push_back({offset_origin(sp, wi), wi});
+        const Vec3f o = offset_origin(sp, light - sp.p);
+        s.shadow.push_back({o, light - o, 0.0f, 1.0f - 1e-4f});
+    }
+    return s;
+}
+
+bool read_rays_file(const std::string& path, std::vector<Ray>& rays, std::string& err) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) { err = "cannot open rays file '" + path + "'"; return false; }
+    char magic[8];
+    uint64_t count = 0;
+    if (!f.read(magic, 8) || std::memcmp(magic, "NRAYS1\0\0", 8) != 0) { err = "'" + path + "' is not a NRAYS1 file (bad magic)"; return false; }
+    if (!f.read(reinterpret_cast<char*>(&count), 8)) { err = "'" + path + "': truncated header"; return false; }
+    f.seekg(0, std::ios::end);
+    const uint64_t size = uint64_t(f.tellg());
+    if (size < 16 || (size - 16) / 32 < count) { err = "'" + path + "': header says " + std::to_string(count) + " rays, file holds fewer"; return false; }
+    f.seekg(16);
+    std::vector<float> buf(size_t(count) * 8);
+    f.read(reinterpret_cast<char*>(buf.data()), std::streamsize(buf.size() * 4));
+    rays.resize(size_t(count));
+    for (size_t i = 0; i < rays.size(); ++i) {
+        const float* v = &buf[8 * i];
+        rays[i] = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, v[6], v[7]};
+    }
+    return true;
+}
+
+// --- timing -----------------------------------------------------------------------------------
+
+struct Result {
+    std::vector<float> t;        // closest hit t, +inf for a miss; for any-hit 0 (hit) or +inf
+    std::vector<uint32_t> prim;  // invalid_prim for a miss or any-hit queries
+};
+
+double trace(const Accel& a, const std::vector<Ray>& rays, bool any_hit, int repeat, Result& out) {
+    out.t.assign(rays.size(), infinity);
+    out.prim.assign(rays.size(), invalid_prim);
+    constexpr int64_t chunk = 4096;
+    const int64_t chunks = (int64_t(rays.size()) + chunk - 1) / chunk;
+    double best = 1e30;
+    for (int r = 0; r < repeat; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        parallel_for(0, chunks, [&](int64_t c) {
+            const size_t end = std::min(rays.size(), size_t(c + 1) * chunk);
+            for (size_t i = size_t(c) * chunk; i < end; ++i) {
+                if (any_hit) {
+                    out.t[i] = a.occluded(rays[i]) ? 0.0f : infinity;
+                } else {
+                    Hit h;
+                    if (a.intersect(rays[i], h)) { out.t[i] = h.t; out.prim[i] = h.prim; }
+                }
+            }
+        });
+        best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best;
+}
+
+size_t count_mismatches(const Result& ref, const Result& r) {
+    size_t bad = 0;
+    for (size_t i = 0; i < ref.t.size(); ++i) {
+        const bool ha = ref.t[i] != infinity, hb = r.t[i] != infinity;
+        if (ha != hb) { ++bad; continue; }
+        if (ha && ref.prim[i] != r.prim[i] && std::abs(ref.t[i] - r.t[i]) > 1e-4f * std::abs(ref.t[i])) ++bad;
+    }
+    return bad;
+}
+
+struct AccelReport {
+    std::string name;
+    AccelStats stats;
+    std::vector<std::pair<std::string, double>> mrays;
+    size_t mismatches = 0;
+};
+
+std::string json_escape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '"' || c == '\\') { o += '\\'; o += c; }
+        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
+        else o += c;
+    }
+    return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options opt = parse_args(argc, argv);
+    set_thread_count(opt.threads);
+
+    TriangleMesh mesh;
+    std::string mesh_name;
+    if (opt.generate > 0) {
+        mesh = generated_mesh(opt.generate);
+        mesh_name = "generated-" + std::to_string(mesh.triangle_count());
+    } else {
+        Diagnostics diag;
+        auto loaded = load_mesh(opt.mesh, diag);
+        if (!loaded || diag.has_errors()) {
+            diag.print(stderr);
+            std::fprintf(stderr, "neumann-bench-accel: cannot load mesh '%s'\n", opt.mesh.c_str());
+            return k_exit_usage;
+        }
+        mesh = std::move(*loaded);
+        mesh_name = opt.mesh;
+    }
+    std::vector<Ray> file_rays;
+    if (!opt.rays_file.empty()) {
+        std::string err;
+        if (!read_rays_file(opt.rays_file, file_rays, err)) {
+            std::fprintf(stderr, "neumann-bench-accel: %s\n", err.c_str());
+            return k_exit_usage;
+        }
+    }
+    const TriangleInput input{mesh.positions, mesh.indices};
+
+    std::vector<AccelReport> reports;
+    std::vector<std::unique_ptr<Accel>> accels;
+    for (const std::string& name : opt.accels) {
+        AccelKind kind;
+        parse_accel_kind(name, kind);
+        auto a = build_accel(kind, input);
+        if (!a) {
+            std::fprintf(stderr, "neumann-bench-accel: '%s' is not available in this build\n", name.c_str());
+            return k_exit_usage;
+        }
+        reports.push_back({name, a->stats(), {}, 0});
+        accels.push_back(std::move(a));
+    }
+
+    // Ray sets come from the first structure, so every structure traces the same rays.
+    std::vector<std::pair<std::string, std::vector<Ray>>> sets;
+    if (!file_rays.empty() || !opt.rays_file.empty()) {
+        sets.push_back({"file", std::move(file_rays)});
+    } else {
+        RaySets rs = make_ray_sets(mesh, *accels[0], opt.resolution);
+        for (const std::string& r : opt.ray_sets) {
+            if (r == "primary") sets.push_back({r, rs.primary});
+            if (r == "diffuse") sets.push_back({r, rs.diffuse});
+            if (r == "shadow") sets.push_back({r, rs.shadow});
+        }
+    }
+
+    for (const auto& [set_name, rays] : sets) {
+        const bool any_hit = set_name == "shadow";
+        Result ref;
+        for (size_t k = 0; k < accels.size(); ++k) {
+            Result res;
+            const double sec = trace(*accels[k], rays, any_hit, opt.repeat, res);
+            reports[k].mrays.push_back({set_name, sec > 0 ? double(rays.size()) / sec * 1e-6 : 0.0});
+            if (k == 0) {
+                ref = std::move(res);
+                if (set_name == "file" && !opt.hits_out.empty()) {
+                    std::ofstream f(opt.hits_out + ".tmp", std::ios::binary);
+                    for (size_t i = 0; i < rays.size(); ++i) {
+                        f.write(reinterpret_cast<const char*>(&ref.t[i]), 4);
+                        f.write(reinterpret_cast<const char*>(&ref.prim[i]), 4);
+                    }
+                    f.close();
+                    if (!f || std::rename((opt.hits_out + ".tmp").c_str(), opt.hits_out.c_str()) != 0) {
+                        std::fprintf(stderr, "neumann-bench-accel: cannot write '%s'\n", opt.hits_out.c_str());
+                        return k_exit_usage;
+                    }
+                }
+            } else {
+                reports[k].mismatches += count_mismatches(ref, res);
+            }
+        }
+    }
+
+    const size_t tris = mesh.triangle_count();
+    const int embree_index = [&] {
+        for (size_t k = 0; k < reports.size(); ++k) if (reports[k].name == "embree") return int(k);
+        return -1;
+    }();
+    if (opt.json) {
+        std::printf("{\"mesh\":\"%s\",\"triangles\":%zu,\"threads\":%d,\"accels\":[", json_escape(mesh_name).c_str(), tris, thread_count());
+        for (size_t k = 0; k < reports.size(); ++k) {
+            const AccelReport& r = reports[k];
+            std::printf("%s{\"name\":\"%s\",\"build_ms\":%.3f,\"bytes\":%zu,\"bytes_per_triangle\":%.2f,\"nodes\":%zu,"
+                        "\"sah_cost\":%.4f,\"skipped\":%zu,\"mrays\":{",
+                        k ? "," : "", r.name.c_str(), r.stats.build_ms, r.stats.bytes,
+                        tris ? double(r.stats.bytes) / double(tris) : 0.0, r.stats.node_count, r.stats.sah_cost,
+                        r.stats.skipped_triangles);
+            for (size_t s = 0; s < r.mrays.size(); ++s)
+                std::printf("%s\"%s\":%.4f", s ? "," : "", r.mrays[s].first.c_str(), r.mrays[s].second);
+            std::printf("},\"mismatches\":%zu}", r.mismatches);
+        }
+        std::printf("]}\n");
+        return 0;
+    }
+
+    std::printf("mesh %s: %zu triangles, %d threads, best of %d\n", mesh_name.c_str(), tris, thread_count(), opt.repeat);
+    for (const auto& [set_name, rays] : sets) std::printf("  %-8s %zu rays\n", set_name.c_str(), rays.size());
+    std::printf("%-11s %10s %12s %8s %10s %9s", "structure", "build ms", "bytes", "B/tri", "nodes", "SAH");
+    for (const auto& s : sets) std::printf(" %9s", (s.first + " Mr/s").c_str() + 0);
+    std::printf(" %10s\n", "mismatch");
+    for (const AccelReport& r : reports) {
+        std::printf("%-11s %10.1f %12zu %8.1f %10zu %9.2f", r.name.c_str(), r.stats.build_ms, r.stats.bytes,
+                    tris ? double(r.stats.bytes) / double(tris) : 0.0, r.stats.node_count, r.stats.sah_cost);
+        for (const auto& m : r.mrays) std::printf(" %9.2f", m.second);
+        std::printf(" %10zu\n", r.mismatches);
+    }
+    if (embree_index >= 0) {
+        std::printf("ratio to embree (throughput; build time as embree/ours):\n");
+        const AccelReport& e = reports[size_t(embree_index)];
+        for (const AccelReport& r : reports) {
+            if (&r == &e) continue;
+            std::printf("  %-10s build %.2fx", r.name.c_str(), r.stats.build_ms > 0 ? e.stats.build_ms / r.stats.build_ms : 0.0);
+            for (size_t s = 0; s < r.mrays.size(); ++s)
+                std::printf("  %s %.2fx", r.mrays[s].first.c_str(), e.mrays[s].second > 0 ? r.mrays[s].second / e.mrays[s].second : 0.0);
+            std::printf("\n");
+        }
+    }
+    return 0;
+}

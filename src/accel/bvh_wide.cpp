@@ -1,0 +1,129 @@
+// Collapse of the binary build tree into 8-wide nodes: a node adopts the grandchildren of its
+// largest-area inner child until it has eight children (the greedy collapse of Wald et al. 2008,
+// "Getting Rid of Packets"). Nodes and leaf blocks are laid out depth first, in traversal order.
+#include "accel/bvh_wide.h"
+
+#include <chrono>
+#include <stdexcept>
+#include "accel/bvh_build.h"
+#include "accel/cpu_features.h"
+
+namespace neumann::detail {
+namespace {
+
+class Collapser {
+  public:
+    explicit Collapser(const TriangleInput& in, Bvh8& out) : in_(in), out_(out) {}
+
+    int32_t collapse(const BuildNode& n, int depth) {
+        out_.depth = std::max(out_.depth, depth + 1);
+        const BuildNode* kids[8];
+        int count = 0;
+        if (n.is_leaf()) {
+            kids[count++] = &n;  // a leaf root still gets a node above it
+        } else {
+            kids[count++] = n.kid[0].get();
+            kids[count++] = n.kid[1].get();
+        }
+        while (count < 8) {
+            int pick = -1;
+            float area = -1;
+            for (int i = 0; i < count; ++i)
+                if (!kids[i]->is_leaf() && kids[i]->bounds.surface_area() > area) {
+                    area = kids[i]->bounds.surface_area();
+                    pick = i;
+                }
+            if (pick < 0) break;
+            // Keep the left-to-right order of the binary tree: replace pick by its two children.
+            const BuildNode* opened = kids[pick];
+            for (int i = count; i > pick + 1; --i) kids[i] = kids[i - 1];
+            kids[pick] = opened->kid[0].get();
+            kids[pick + 1] = opened->kid[1].get();
+            ++count;
+        }
+        const int32_t index = int32_t(out_.nodes.size());
+        out_.nodes.emplace_back();
+        {
+            Bvh8Node& node = out_.nodes.back();
+            for (int i = 0; i < 8; ++i) {
+                for (int a = 0; a < 3; ++a) { node.b[2 * a][i] = infinity; node.b[2 * a + 1][i] = -infinity; }
+                node.child[i] = ~int32_t(0);
+            }
+        }
+        for (int i = 0; i < count; ++i) {
+            const BuildNode& k = *kids[i];
+            int32_t c;
+            if (k.is_leaf()) {
+                const uint32_t first = append_blocks(out_.blocks, in_, k.prims.data(), k.prims.size());
+                const int nb = blocks_for(k.prims.size());
+                if (nb > 15 || first >= (1u << 27)) throw std::length_error("bvh8 leaf encoding overflow");
+                c = ~int32_t((first << 4) | uint32_t(nb));
+                ++leaves_;
+            } else {
+                c = collapse(k, depth + 1);
+            }
+            Bvh8Node& node = out_.nodes[size_t(index)];  // re-fetch: the vector may have grown
+            node.child[i] = c;
+            for (int a = 0; a < 3; ++a) { node.b[2 * a][i] = k.bounds.lo[a]; node.b[2 * a + 1][i] = k.bounds.hi[a]; }
+        }
+        return index;
+    }
+
+    size_t leaves_ = 0;
+
+  private:
+    const TriangleInput& in_;
+    Bvh8& out_;
+};
+
+class WideBvh final : public Accel {
+  public:
+    WideBvh(const TriangleInput& in, const AccelOptions& options, bool spatial) : spatial_(spatial) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::vector<uint32_t> prims = usable_triangles(in, stats_.skipped_triangles);
+        BvhBuildOptions bo;
+        bo.spatial_splits = spatial;
+        BinaryBvh tree = build_binary_bvh(in, prims, bo);
+        if (tree.root) {
+            bounds_ = tree.root->bounds;
+            Collapser c(in, bvh_);
+            c.collapse(*tree.root, 0);
+            stats_.leaf_count = c.leaves_;
+        }
+        bvh_.nodes.shrink_to_fit();
+        bvh_.blocks.shrink_to_fit();
+        if (bvh_.depth * 7 + 8 > k_bvh8_stack) throw std::length_error("bvh8 deeper than the traversal stack");
+        const SimdLevel simd = simd_level();
+        intersect_ = simd == SimdLevel::Avx2 ? &bvh8_intersect_avx2 : &bvh8_intersect_scalar;
+        occluded_ = simd == SimdLevel::Avx2 ? &bvh8_occluded_avx2 : &bvh8_occluded_scalar;
+        stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        stats_.node_count = bvh_.nodes.size() + stats_.leaf_count;
+        stats_.bytes = bvh_.nodes.size() * sizeof(Bvh8Node) + bvh_.blocks.size() * sizeof(TriBlock8);
+        stats_.sah_cost = tree.sah_cost;
+        stats_.max_depth = bvh_.depth;
+        references_ = tree.references;
+    }
+
+    bool intersect(const Ray& ray, Hit& hit) const override { return intersect_(bvh_, ray, hit); }
+    bool occluded(const Ray& ray) const override { return occluded_(bvh_, ray); }
+    AccelStats stats() const override { return stats_; }
+    Bounds3f bounds() const override { return bounds_; }
+    const char* name() const override { return spatial_ ? "bvh-sbvh" : "bvh"; }
+
+  private:
+    Bvh8 bvh_;
+    bool (*intersect_)(const Bvh8&, const Ray&, Hit&) = nullptr;
+    bool (*occluded_)(const Bvh8&, const Ray&) = nullptr;
+    bool spatial_;
+    Bounds3f bounds_;
+    AccelStats stats_;
+    size_t references_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Accel> build_wide_bvh(const TriangleInput& input, const AccelOptions& options, bool spatial_splits) {
+    return std::make_unique<WideBvh>(input, options, spatial_splits);
+}
+
+}  // namespace neumann::detail

@@ -1,0 +1,40 @@
+// The traversal layout of the BVH: eight children per node with their boxes stored per axis, so
+// one AVX2 pass tests all eight slabs, and leaves that point at TriBlock8 runs in traversal order.
+#pragma once
+#include <memory>
+#include <vector>
+#include "accel/accel.h"
+#include "accel/tri_block.h"
+
+namespace neumann::detail {
+
+struct alignas(32) Bvh8Node {
+    // b[0] lo_x, b[1] hi_x, b[2] lo_y, b[3] hi_y, b[4] lo_z, b[5] hi_z: near/far rows per axis are
+    // picked by the ray's octant. Unused slots hold an empty box (lo = +inf, hi = -inf).
+    float b[6][8];
+    // >= 0: inner node index; < 0: leaf, ~child = (first block << 4) | block count (1..15).
+    int32_t child[8];
+};
+static_assert(sizeof(Bvh8Node) == 224, "seven 32-byte rows");
+
+inline constexpr int k_bvh8_stack = 1024;  // traversal stack entries; the build checks depth * 7 fits
+
+struct Bvh8 {
+    std::vector<Bvh8Node> nodes;     // nodes[0] is the root (empty vector for an empty scene)
+    std::vector<TriBlock8> blocks;   // leaf triangles in depth-first order
+    int depth = 0;                   // wide levels
+};
+
+inline bool bvh8_is_leaf(int32_t c) { return c < 0; }
+inline uint32_t bvh8_leaf_first(int32_t c) { return uint32_t(~c) >> 4; }
+inline uint32_t bvh8_leaf_count(int32_t c) { return uint32_t(~c) & 15u; }
+
+// Kernels (bvh_traverse_scalar.cpp, bvh_traverse_avx2.cpp).
+bool bvh8_intersect_scalar(const Bvh8& bvh, const Ray& ray, Hit& hit);
+bool bvh8_occluded_scalar(const Bvh8& bvh, const Ray& ray);
+bool bvh8_intersect_avx2(const Bvh8& bvh, const Ray& ray, Hit& hit);
+bool bvh8_occluded_avx2(const Bvh8& bvh, const Ray& ray);
+
+std::unique_ptr<Accel> build_wide_bvh(const TriangleInput& input, const AccelOptions& options, bool spatial_splits);
+
+}  // namespace neumann::detail

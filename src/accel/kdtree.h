@@ -1,0 +1,46 @@
+// SAH kD-tree (Wald and Havran 2006, "On building fast kd-trees for ray tracing, and on doing
+// that in O(N log N)"): sorted event lists, empty-space bonus, split clipping of straddling
+// triangles, stack-based front-to-back traversal with early termination.
+#pragma once
+#include <memory>
+#include <vector>
+#include "accel/accel.h"
+#include "accel/tri_block.h"
+
+namespace neumann::detail {
+
+// 8 bytes per node. Inner: split position and (above child << 2) | axis; the below child is the
+// next node (depth-first layout). Leaf: first TriBlock8 and (block count << 2) | 3; an empty
+// leaf has count 0.
+struct KdNode {
+    union {
+        float split;
+        uint32_t first;
+    };
+    uint32_t bits;
+    bool is_leaf() const { return (bits & 3u) == 3u; }
+    int axis() const { return int(bits & 3u); }
+    uint32_t above() const { return bits >> 2; }
+    uint32_t count() const { return bits >> 2; }
+};
+static_assert(sizeof(KdNode) == 8);
+
+inline constexpr int k_kd_stack = 128;  // the build caps depth below this
+
+// Leaves hold their triangles as the BVH's SoA blocks of eight (tri_block.h), copied per leaf in
+// traversal order, so a leaf is one or two AVX2 passes of the same watertight kernel.
+struct KdTree {
+    std::vector<KdNode> nodes;
+    std::vector<TriBlock8> blocks;
+    Bounds3f bounds;
+    int depth = 0;
+};
+
+bool kd_intersect_scalar(const KdTree& kd, const Ray& ray, Hit& hit);
+bool kd_occluded_scalar(const KdTree& kd, const Ray& ray);
+bool kd_intersect_avx2(const KdTree& kd, const Ray& ray, Hit& hit);
+bool kd_occluded_avx2(const KdTree& kd, const Ray& ray);
+
+std::unique_ptr<Accel> build_kdtree(const TriangleInput& input, const AccelOptions& options);
+
+}  // namespace neumann::detail

@@ -1,0 +1,70 @@
+// The structures under test (each BVH kernel separately) and the comparison against the oracle.
+#pragma once
+#include <gtest/gtest.h>
+#include <cstdlib>
+#include <string>
+#include "accel/accel.h"
+#include "test_meshes.h"
+
+namespace neumann::test {
+
+struct Subject {
+    AccelKind kind;
+    const char* simd;  // value for NEU_ACCEL_SIMD during the build ("" = best available)
+    const char* label;
+};
+
+inline std::vector<Subject> subjects(bool with_embree = true) {
+    std::vector<Subject> s = {{AccelKind::Bvh, "", "bvh"},
+                              {AccelKind::Bvh, "scalar", "bvh_scalar"},
+                              {AccelKind::BvhSpatialSplits, "", "sbvh"},
+                              {AccelKind::KdTree, "", "kdtree"},
+                              {AccelKind::KdTree, "scalar", "kdtree_scalar"}};
+#if defined(NEU_HAVE_EMBREE)
+    if (with_embree) s.push_back({AccelKind::Embree, "", "embree"});
+#endif
+    return s;
+}
+
+inline std::unique_ptr<Accel> build_subject(const Subject& s, const TriangleInput& in) {
+    if (*s.simd) setenv("NEU_ACCEL_SIMD", s.simd, 1);
+    auto a = build_accel(s.kind, in);
+    unsetenv("NEU_ACCEL_SIMD");
+    return a;
+}
+
+struct Agreement {
+    size_t rays = 0, hits = 0, mismatches = 0, any_hit_disagreements = 0;
+    std::string first_failure;
+};
+
+/// Closest hits must match the oracle: same hit/miss and |dt| <= 1e-4 t (a different primitive is
+/// accepted only at the same t, a tie). Any hit must agree with closest hit on hit/miss.
+inline Agreement compare(const Accel& oracle, const Accel& subject, const std::vector<Ray>& rays) {
+    Agreement a;
+    for (const Ray& r : rays) {
+        Hit ho, hs;
+        const bool bo = oracle.intersect(r, ho), bs = subject.intersect(r, hs);
+        ++a.rays;
+        a.hits += bo;
+        bool bad = bo != bs;
+        if (bo && bs) {
+            const float tol = 1e-4f * std::max(std::abs(ho.t), 1e-30f);
+            bad = std::abs(ho.t - hs.t) > tol;
+            if (!bad && ho.prim == hs.prim) bad = std::abs(ho.u - hs.u) > 1e-3f || std::abs(ho.v - hs.v) > 1e-3f;
+        }
+        if (bad) {
+            if (a.mismatches++ == 0) {
+                char buf[320];
+                std::snprintf(buf, sizeof buf, "ray o=(%g,%g,%g) d=(%g,%g,%g) [%g,%g]: oracle %d t=%g prim=%u, %s %d t=%g prim=%u",
+                              r.o.x, r.o.y, r.o.z, r.d.x, r.d.y, r.d.z, r.tmin, r.tmax, bo, ho.t, ho.prim,
+                              subject.name(), bs, hs.t, hs.prim);
+                a.first_failure = buf;
+            }
+        }
+        if (subject.occluded(r) != bs) ++a.any_hit_disagreements;
+    }
+    return a;
+}
+
+}  // namespace neumann::test
