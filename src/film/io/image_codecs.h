@@ -1,0 +1,21 @@
+// The per-format encoders and decoders behind image_io.h; each works on bytes in memory so the
+// dispatcher can add the write-to-temporary-then-rename step once for all of them.
+#pragma once
+#include <optional>
+#include <string>
+#include <string_view>
+#include "film/image.h"
+
+namespace neumann::detail {
+
+std::optional<Image> decode_exr(std::string_view bytes, std::string& error);
+std::optional<Image> decode_pfm(std::string_view bytes, std::string& error);
+std::optional<Image> decode_rgbe(std::string_view bytes, std::string& error);
+std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error);  // stb_image
+
+bool encode_exr(const Image& img, bool half, std::string& out, std::string& error);
+bool encode_pfm(const Image& img, std::string& out, std::string& error);
+bool encode_rgbe(const Image& img, std::string& out, std::string& error);
+bool encode_png(const Image& img, std::string& out, std::string& error);  // stb_image_write
+
+}  // namespace neumann::detail

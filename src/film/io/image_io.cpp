@@ -1,0 +1,125 @@
+// Format dispatch by extension, and the safe write: encode to memory, write "<path>.tmp.<pid>.<n>",
+// flush and close, then rename onto the target (atomic on POSIX within one file system).
+#include "film/io/image_io.h"
+
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <unistd.h>
+#include "film/io/image_codecs.h"
+#include "scene/loaders/read_file.h"
+
+namespace neumann {
+
+float srgb_to_linear(float v) {
+    return v <= 0.04045f ? v * (1.0f / 12.92f) : std::pow((v + 0.055f) * (1.0f / 1.055f), 2.4f);
+}
+
+float linear_to_srgb(float v) {
+    return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+namespace {
+
+std::string lower_extension(const std::string& path) {
+    const size_t dot = path.find_last_of('.');
+    const size_t slash = path.find_last_of('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+bool is_ldr_ext(std::string_view e) { return e == "png" || e == "jpg" || e == "jpeg" || e == "bmp" || e == "tga"; }
+
+std::optional<Image> read_any(const std::string& path, bool srgb, Diagnostics& diag) {
+    const SourceLoc at{path, 0, 0, {}};
+    const std::string ext = lower_extension(path);
+    if (ext != "exr" && ext != "pfm" && ext != "hdr" && !is_ldr_ext(ext)) {
+        diag.error(at, "unsupported image format '" + (ext.empty() ? std::string("(no extension)") : "." + ext) +
+                           "' (supported: .exr, .pfm, .hdr, .png, .jpg, .jpeg, .bmp, .tga)");
+        return std::nullopt;
+    }
+    std::string error;
+    auto bytes = read_whole_file(path, error);
+    if (!bytes) {
+        diag.error(at, error);
+        return std::nullopt;
+    }
+    auto img = decode_image(*bytes, ext, srgb, error);
+    if (!img) diag.error(at, "cannot read image '" + resolved_path(path) + "': " + error);
+    return img;
+}
+
+// Writes bytes to a temporary beside path and renames it over path once everything succeeded.
+bool write_atomically(const std::string& path, const std::string& bytes, std::string& error) {
+    static std::atomic<unsigned> counter{0};
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) {
+        error = "cannot write image '" + resolved_path(path) + "': cannot create '" + tmp + "': " + std::strerror(errno);
+        return false;
+    }
+    bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    int saved = errno;
+    if (std::fflush(f) != 0) { ok = false; saved = errno; }
+    if (std::fclose(f) != 0) { ok = false; saved = errno; }
+    if (!ok) {
+        std::remove(tmp.c_str());
+        error = "cannot write image '" + resolved_path(path) + "': " + std::strerror(saved);
+        return false;
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        saved = errno;
+        std::remove(tmp.c_str());
+        error = "cannot write image '" + resolved_path(path) + "': rename failed: " + std::strerror(saved);
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+std::optional<Image> decode_image(std::string_view bytes, std::string_view ext, bool srgb_decode, std::string& error) {
+    std::optional<Image> img;
+    if (ext == "exr") img = detail::decode_exr(bytes, error);
+    else if (ext == "pfm") img = detail::decode_pfm(bytes, error);
+    else if (ext == "hdr") img = detail::decode_rgbe(bytes, error);
+    else if (is_ldr_ext(ext)) img = detail::decode_ldr(bytes, srgb_decode, error);
+    else error = "unsupported image format '." + std::string(ext) + "'";
+    return img;
+}
+
+std::optional<Image> read_image(const std::string& path, Diagnostics& diag) { return read_any(path, true, diag); }
+
+std::optional<Image> read_image_raw_ldr(const std::string& path, Diagnostics& diag) { return read_any(path, false, diag); }
+
+bool write_image(const std::string& path, const Image& img, std::string& error, const ImageWriteOptions& options) {
+    if (img.width <= 0 || img.height <= 0 || img.pixels.size() != size_t(img.width) * size_t(img.height)) {
+        error = "cannot write image '" + resolved_path(path) + "': invalid image size " + std::to_string(img.width) + "x" +
+                std::to_string(img.height) + " with " + std::to_string(img.pixels.size()) + " pixels";
+        return false;
+    }
+    const std::string ext = lower_extension(path);
+    std::string bytes, why;
+    bool ok;
+    if (ext == "exr") ok = detail::encode_exr(img, options.exr_half, bytes, why);
+    else if (ext == "pfm") ok = detail::encode_pfm(img, bytes, why);
+    else if (ext == "hdr") ok = detail::encode_rgbe(img, bytes, why);
+    else if (ext == "png") ok = detail::encode_png(img, bytes, why);
+    else {
+        error = "cannot write image '" + resolved_path(path) + "': unsupported output format '" +
+                (ext.empty() ? std::string("(no extension)") : "." + ext) + "' (supported: .exr, .pfm, .hdr, .png)";
+        return false;
+    }
+    if (!ok) {
+        error = "cannot write image '" + resolved_path(path) + "': " + why;
+        return false;
+    }
+    return write_atomically(path, bytes, error);
+}
+
+}  // namespace neumann

@@ -1,0 +1,42 @@
+// Reading and writing Image (linear RGB float) in the formats a renderer meets: OpenEXR, PFM and
+// Radiance RGBE for radiance; PNG/JPEG/BMP/TGA (8-bit sRGB) for textures and previews.
+#pragma once
+#include <optional>
+#include <string>
+#include <string_view>
+#include "core/diagnostics.h"
+#include "film/image.h"
+
+namespace neumann {
+
+/// Reads .exr, .pfm, .hdr, .png, .jpg/.jpeg, .bmp or .tga (extension, case-insensitive).
+/// 8-bit formats are decoded from sRGB to linear; alpha is dropped; grey becomes r = g = b.
+/// Missing, corrupt or truncated files are reported into diag (naming the resolved path).
+std::optional<Image> read_image(const std::string& path, Diagnostics& diag);
+
+/// Like read_image but 8-bit values are only scaled to [0, 1], without the sRGB decode
+/// (for data textures: bump, roughness). HDR formats read exactly as with read_image.
+std::optional<Image> read_image_raw_ldr(const std::string& path, Diagnostics& diag);
+
+struct ImageWriteOptions {
+    bool exr_half = false;  // EXR pixel type: 16-bit half (smaller) or 32-bit float (lossless)
+};
+
+/// Writes by extension: .exr (half or float RGB, ZIP), .pfm (float RGB), .hdr (RLE RGBE),
+/// .png (8-bit sRGB: expects display-referred values in [0, 1], already tone-mapped; applies
+/// the sRGB OETF and clamps). The file is written to "<path>.tmp.<pid>.<n>" and renamed onto
+/// path only when complete, so an existing file survives any failure. Returns false with a
+/// message naming the path on failure.
+bool write_image(const std::string& path, const Image& img, std::string& error,
+                 const ImageWriteOptions& options = {});
+
+/// Decodes an image held in memory; ext is the format's extension ("exr", "png", ...).
+/// srgb_decode applies to 8-bit formats only. On failure returns nullopt and sets error.
+std::optional<Image> decode_image(std::string_view bytes, std::string_view ext, bool srgb_decode,
+                                  std::string& error);
+
+/// sRGB transfer functions (IEC 61966-2-1): display value in [0, 1] <-> linear.
+float srgb_to_linear(float v);
+float linear_to_srgb(float v);
+
+}  // namespace neumann

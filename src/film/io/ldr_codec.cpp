@@ -1,0 +1,84 @@
+// 8-bit (and 16-bit PNG) images through stb_image / stb_image_write. The one translation unit
+// that compiles the stb implementations.
+#include <climits>
+#include <cmath>
+#include <string>
+#include "film/io/image_codecs.h"
+#include "film/io/image_io.h"
+
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_NO_STDIO
+#define STBI_FAILURE_USERMSG
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STBI_WRITE_NO_STDIO
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wsign-compare"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wimplicit-fallthrough"
+#endif
+#include <stb_image.h>
+#include <stb_image_write.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace neumann::detail {
+
+std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error) {
+    if (bytes.size() > size_t(INT_MAX)) { error = "file too large"; return std::nullopt; }
+    const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+    const int len = int(bytes.size());
+    int w = 0, h = 0, n = 0;
+    if (!stbi_info_from_memory(data, len, &w, &h, &n)) {
+        error = std::string("corrupt or unsupported image (") + stbi_failure_reason() + ")";
+        return std::nullopt;
+    }
+    if (w <= 0 || h <= 0 || int64_t(w) * int64_t(h) > (int64_t(1) << 28)) {
+        error = "invalid image size " + std::to_string(w) + "x" + std::to_string(h);
+        return std::nullopt;
+    }
+    Image img(w, h);
+    if (stbi_is_16_bit_from_memory(data, len)) {
+        stbi_us* px = stbi_load_16_from_memory(data, len, &w, &h, &n, 3);
+        if (!px) { error = std::string("corrupt image (") + stbi_failure_reason() + ")"; return std::nullopt; }
+        for (size_t i = 0; i < img.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                const float v = px[3 * i + size_t(c)] * (1.0f / 65535.0f);
+                img.pixels[i][c] = srgb_decode ? srgb_to_linear(v) : v;
+            }
+        stbi_image_free(px);
+        return img;
+    }
+    stbi_uc* px = stbi_load_from_memory(data, len, &w, &h, &n, 3);
+    if (!px) { error = std::string("corrupt image (") + stbi_failure_reason() + ")"; return std::nullopt; }
+    float lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = srgb_decode ? srgb_to_linear(float(i) / 255.0f) : float(i) / 255.0f;
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = {lut[px[3 * i]], lut[px[3 * i + 1]], lut[px[3 * i + 2]]};
+    stbi_image_free(px);
+    return img;
+}
+
+bool encode_png(const Image& img, std::string& out, std::string& error) {
+    std::vector<unsigned char> px(img.pixels.size() * 3);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const float v = img.pixels[i][c];
+            // NaN becomes black rather than an arbitrary byte.
+            const float e = std::isnan(v) ? 0.0f : linear_to_srgb(std::clamp(v, 0.0f, 1.0f));
+            px[3 * i + size_t(c)] = (unsigned char)std::lround(e * 255.0f);
+        }
+    out.clear();
+    auto sink = [](void* ctx, void* data, int size) {
+        static_cast<std::string*>(ctx)->append(static_cast<const char*>(data), size_t(size));
+    };
+    if (!stbi_write_png_to_func(sink, &out, img.width, img.height, 3, px.data(), img.width * 3)) {
+        error = "PNG encoding failed";
+        return false;
+    }
+    return true;
+}
+
+}  // namespace neumann::detail

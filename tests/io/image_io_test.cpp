@@ -1,0 +1,346 @@
+// Image readers and writers: round trips per format (with orientation checks against the raw
+// file layout), the sRGB curves, the shipped HDR maps, and clean failures.
+#include <gtest/gtest.h>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include "film/io/image_io.h"
+#include "math/rng.h"
+#include "scene/loaders/read_file.h"
+#include "test_paths.h"
+
+using namespace neumann;
+
+namespace {
+
+// A non-square test image: a smooth ramp, constant rows (long RLE runs), noise, and a marked
+// top-left pixel so flips and transposes show.
+Image test_image(int w, int h, float scale, bool allow_negative, uint64_t seed) {
+    Image img(w, h);
+    Pcg32 rng = Pcg32::stream(seed, 0, 0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            Spectrum c;
+            if (y % 3 == 1) c = Spectrum(0.25f * scale);
+            else if (y % 3 == 0) c = Spectrum(scale * float(x) / float(w), scale * float(y) / float(h), 0.5f * scale);
+            else c = Spectrum(rng.next_float(), rng.next_float(), rng.next_float()) * scale;
+            if (allow_negative && (x + y) % 7 == 0) c.g = -c.g;
+            img.at(x, y) = c;
+        }
+    img.at(0, 0) = Spectrum(scale, 0, 0);
+    return img;
+}
+
+std::optional<Image> read_ok(const std::string& path, bool raw = false) {
+    Diagnostics d;
+    auto img = raw ? read_image_raw_ldr(path, d) : read_image(path, d);
+    EXPECT_TRUE(img.has_value()) << d.to_string();
+    return img;
+}
+
+std::string read_bytes(const std::string& path) {
+    std::string err;
+    auto b = read_whole_file(path, err);
+    EXPECT_TRUE(b) << err;
+    return b ? *b : std::string();
+}
+
+std::string read_error(const std::string& path) {
+    Diagnostics d;
+    EXPECT_FALSE(read_image(path, d));
+    return d.to_string();
+}
+
+}  // namespace
+
+TEST(Srgb, KnownValuesAndInverse) {
+    // Reference numbers from the IEC 61966-2-1 formulas evaluated in double precision.
+    EXPECT_NEAR(srgb_to_linear(0.5f), 0.2140411f, 1e-6f);
+    EXPECT_NEAR(srgb_to_linear(0.04045f), 0.0031308f, 1e-7f);
+    EXPECT_NEAR(linear_to_srgb(0.18f), 0.4613561f, 1e-6f);
+    EXPECT_EQ(srgb_to_linear(0.0f), 0.0f);
+    EXPECT_NEAR(srgb_to_linear(1.0f), 1.0f, 1e-6f);
+    for (int i = 0; i <= 1000; ++i) {
+        const float v = float(i) / 1000.0f;
+        EXPECT_NEAR(linear_to_srgb(srgb_to_linear(v)), v, 2e-6f) << v;
+    }
+}
+
+TEST(ImageIo, ExrFloatRoundTripIsExact) {
+    test::ScratchDir dir("img_exr");
+    Image img = test_image(37, 11, 1000.0f, true, 1);
+    img.at(3, 4) = Spectrum(1e-30f, 3e30f, -7.5f);
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("a.exr"), img, err)) << err;
+    auto back = read_ok(dir.file("a.exr"));
+    ASSERT_TRUE(back);
+    ASSERT_EQ(back->width, 37);
+    ASSERT_EQ(back->height, 11);
+    for (size_t i = 0; i < img.pixels.size(); ++i) ASSERT_EQ(back->pixels[i], img.pixels[i]) << i;
+}
+
+TEST(ImageIo, ExrHalfRoundTripWithinHalfPrecision) {
+    test::ScratchDir dir("img_exrh");
+    const Image img = test_image(20, 9, 100.0f, true, 2);
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("a.EXR"), img, err, {.exr_half = true})) << err;
+    auto back = read_ok(dir.file("a.EXR"));
+    ASSERT_TRUE(back);
+    ASSERT_EQ(back->width, 20);
+    int inexact = 0;
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const float a = img.pixels[i][c], b = back->pixels[i][c];
+            EXPECT_NEAR(b, a, std::fabs(a) * (1.0f / 2048.0f) + 1e-7f) << i;
+            inexact += a != b;
+        }
+    EXPECT_GT(inexact, 0);  // it really was stored as half
+    // Smaller than the float file.
+    ASSERT_TRUE(write_image(dir.file("f.exr"), img, err)) << err;
+    EXPECT_LT(std::filesystem::file_size(dir.file("a.EXR")), std::filesystem::file_size(dir.file("f.exr")));
+}
+
+TEST(ImageIo, PfmRoundTripIsExactAndStoresRowsBottomUp) {
+    test::ScratchDir dir("img_pfm");
+    const Image img = test_image(13, 6, 5.0f, true, 3);
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("a.pfm"), img, err)) << err;
+    auto back = read_ok(dir.file("a.pfm"));
+    ASSERT_TRUE(back);
+    ASSERT_EQ(back->width, 13);
+    ASSERT_EQ(back->height, 6);
+    for (size_t i = 0; i < img.pixels.size(); ++i) ASSERT_EQ(back->pixels[i], img.pixels[i]) << i;
+    // Raw layout: header "PF\n13 6\n-1.0\n", then the BOTTOM row first, little endian.
+    const std::string bytes = read_bytes(dir.file("a.pfm"));
+    const std::string header = "PF\n13 6\n-1.0\n";
+    ASSERT_EQ(bytes.substr(0, header.size()), header);
+    ASSERT_EQ(bytes.size(), header.size() + 13 * 6 * 12);
+    float first[3];
+    std::memcpy(first, bytes.data() + header.size(), 12);
+    EXPECT_EQ(Spectrum(first[0], first[1], first[2]), img.at(0, 5));
+}
+
+TEST(ImageIo, PfmReaderHandlesGreyAndBigEndian) {
+    test::ScratchDir dir("img_pfm2");
+    // 2x1 grey, big endian (scale > 0): values 1.5 (left) and -2 (right).
+    std::string s = "Pf\n2 1\n1.0\n";
+    for (float v : {1.5f, -2.0f}) {
+        uint32_t u;
+        std::memcpy(&u, &v, 4);
+        for (int k = 3; k >= 0; --k) s += char((u >> (8 * k)) & 0xFF);
+    }
+    dir.write("g.pfm", s);
+    auto img = read_ok(dir.file("g.pfm"));
+    ASSERT_TRUE(img);
+    EXPECT_EQ(img->at(0, 0), Spectrum(1.5f));
+    EXPECT_EQ(img->at(1, 0), Spectrum(-2.0f));
+}
+
+TEST(ImageIo, HdrRoundTripWithinRgbePrecision) {
+    test::ScratchDir dir("img_hdr");
+    // Wide enough for new-style run-length scanlines, and a 5-wide image for flat scanlines.
+    for (int w : {61, 5}) {
+        Image img = test_image(w, 7, 300.0f, false, 4);
+        img.at(1, 1) = Spectrum(0);
+        std::string err;
+        ASSERT_TRUE(write_image(dir.file("a.hdr"), img, err)) << err;
+        auto back = read_ok(dir.file("a.hdr"));
+        ASSERT_TRUE(back);
+        ASSERT_EQ(back->width, w);
+        ASSERT_EQ(back->height, 7);
+        for (size_t i = 0; i < img.pixels.size(); ++i) {
+            const float m = img.pixels[i].max_component();
+            for (int c = 0; c < 3; ++c)  // RGBE keeps 8 bits of mantissa relative to the largest channel
+                EXPECT_NEAR(back->pixels[i][c], img.pixels[i][c], m / 256.0f + 1e-30f) << "w " << w << " px " << i;
+        }
+        EXPECT_EQ(back->at(1, 1), Spectrum(0));
+        EXPECT_GT(back->at(0, 0).r, 0.99f * 300.0f);  // top-left stays top-left
+        EXPECT_EQ(back->at(0, 0).g, 0.0f);
+    }
+    // Negative and NaN values cannot be stored: written as zero, never as garbage.
+    Image odd(8, 1, Spectrum(1.0f));
+    odd.at(2, 0) = Spectrum(-1.0f, std::nanf(""), 2.0f);
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("b.hdr"), odd, err)) << err;
+    auto back = read_ok(dir.file("b.hdr"));
+    ASSERT_TRUE(back);
+    EXPECT_EQ(back->at(2, 0).r, 0.0f);
+    EXPECT_EQ(back->at(2, 0).g, 0.0f);
+    EXPECT_NEAR(back->at(2, 0).b, 2.0f, 2.0f / 256.0f);
+}
+
+TEST(ImageIo, HdrRunLengthCompressesConstantRows) {
+    test::ScratchDir dir("img_hdr_rle");
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("c.hdr"), Image(1000, 10, Spectrum(0.5f, 1.0f, 2.0f)), err)) << err;
+    // 10 rows * (4 header bytes + 4 channels * 8 runs * 2 bytes) plus the text header.
+    EXPECT_LT(std::filesystem::file_size(dir.file("c.hdr")), 10u * (4 + 4 * 8 * 2) + 100u)
+        << read_bytes(dir.file("c.hdr")).substr(0, 120);
+    auto back = read_ok(dir.file("c.hdr"));
+    ASSERT_TRUE(back);
+    for (const Spectrum& p : back->pixels) ASSERT_NEAR(p.g, 1.0f, 2.0f / 256.0f);  // half a bin of the max (2)
+}
+
+TEST(ImageIo, PngRoundTripAppliesTheSrgbCurve) {
+    test::ScratchDir dir("img_png");
+    Image img = test_image(23, 8, 1.0f, false, 5);
+    img.at(5, 5) = Spectrum(2.0f, -1.0f, std::nanf(""));  // clamped to 1, 0, 0
+    img.at(6, 5) = Spectrum(0.2158605f);                   // sRGB 128/255, by the IEC formula
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("a.png"), img, err)) << err;
+    auto lin = read_ok(dir.file("a.png"));
+    auto raw = read_ok(dir.file("a.png"), true);
+    ASSERT_TRUE(lin && raw);
+    ASSERT_EQ(lin->width, 23);
+    ASSERT_EQ(lin->height, 8);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            const float v = img.pixels[i][c];
+            const float expected = std::isnan(v) ? 0.0f : linear_to_srgb(std::clamp(v, 0.0f, 1.0f));
+            // Raw read: the 8-bit code value / 255, within half a code of the encoded value.
+            ASSERT_NEAR(raw->pixels[i][c], expected, 0.5f / 255.0f + 1e-6f) << i;
+            ASSERT_NEAR(lin->pixels[i][c], srgb_to_linear(raw->pixels[i][c]), 1e-6f);
+        }
+    EXPECT_EQ(raw->at(6, 5).r, 128.0f / 255.0f);
+    EXPECT_EQ(raw->at(5, 5), Spectrum(1.0f, 0.0f, 0.0f));
+}
+
+TEST(ImageIo, ShippedEnvironmentMapsMatchTheirDocumentedStatistics) {
+    struct Case { const char* file; double max, mean; };
+    for (const Case& c : {Case{"studio_small_03_1k.hdr", 3568, 1.88}, Case{"venice_sunset_1k.hdr", 6496, 0.465}}) {
+        const std::string p = test::scenes_dir() + "/hdri/" + c.file;
+        NEU_REQUIRE_FILE(p);
+        auto img = read_ok(p);
+        ASSERT_TRUE(img);
+        EXPECT_EQ(img->width, 1024);
+        EXPECT_EQ(img->height, 512);
+        double mx = 0, sum = 0;
+        for (const Spectrum& s : img->pixels) {
+            mx = std::max<double>(mx, s.max_component());
+            sum += double(s.r) + s.g + s.b;
+        }
+        const double mean = sum / (3.0 * double(img->pixels.size()));
+        EXPECT_NEAR(mx, c.max, c.max * 0.01) << c.file;
+        EXPECT_NEAR(mean, c.mean, c.mean * 0.01) << c.file;
+    }
+}
+
+TEST(ImageIo, ReadsTheSponzaJpegTextures) {
+    const std::string p = test::scenes_dir() + "/sponza/00_skap.jpg";
+    NEU_REQUIRE_FILE(p);
+    auto img = read_ok(p);
+    ASSERT_TRUE(img);
+    EXPECT_GT(img->width, 0);
+    EXPECT_GT(img->height, 0);
+    for (const Spectrum& s : img->pixels) ASSERT_TRUE(s.r >= 0 && s.r <= 1 && s.g >= 0 && s.g <= 1 && s.b >= 0 && s.b <= 1);
+}
+
+// ---- failures ----
+
+TEST(ImageIoErrors, MissingAndUnsupportedFiles) {
+    test::ScratchDir dir("img_err");
+    EXPECT_EQ(read_error(dir.file("none.exr")),
+              dir.file("none.exr") + ": error: cannot open '" + dir.file("none.exr") + "': No such file or directory\n");
+    dir.write("a.gif", "GIF89a");
+    EXPECT_EQ(read_error(dir.file("a.gif")), dir.file("a.gif") +
+              ": error: unsupported image format '.gif' (supported: .exr, .pfm, .hdr, .png, .jpg, .jpeg, .bmp, .tga)\n");
+}
+
+TEST(ImageIoErrors, GoldenMessagesForCorruptFiles) {
+    test::ScratchDir dir("img_corrupt");
+    const std::string prefix = ": error: cannot read image '";
+    dir.write("t.pfm", "PF\n2 3\n-1.0\n" + std::string(10, '\0'));
+    EXPECT_EQ(read_error(dir.file("t.pfm")), dir.file("t.pfm") + prefix + dir.file("t.pfm") +
+              "': truncated PFM: expected 72 bytes of pixels, found 10\n");
+    dir.write("m.pfm", "P6\n2 3\n255\n");
+    EXPECT_EQ(read_error(dir.file("m.pfm")), dir.file("m.pfm") + prefix + dir.file("m.pfm") +
+              "': not a PFM file (expected 'PF' or 'Pf' at the start)\n");
+    dir.write("n.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n");
+    EXPECT_EQ(read_error(dir.file("n.hdr")), dir.file("n.hdr") + prefix + dir.file("n.hdr") +
+              "': unsupported Radiance pixel format '32-bit_rle_xyze' (only 32-bit_rle_rgbe)\n");
+    dir.write("o.hdr", "#?RADIANCE\n\n+X 4 -Y 4\n");
+    EXPECT_EQ(read_error(dir.file("o.hdr")), dir.file("o.hdr") + prefix + dir.file("o.hdr") +
+              "': unsupported Radiance orientation '+X 4 -Y 4' (expected '-Y h +X w')\n");
+    dir.write("big.hdr", "#?RADIANCE\n\n-Y 1000000 +X 1000000\n");
+    EXPECT_EQ(read_error(dir.file("big.hdr")), dir.file("big.hdr") + prefix + dir.file("big.hdr") +
+              "': Radiance image of 1000000x1000000 pixels does not fit the 0 bytes of data\n");
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("ok.hdr"), Image(16, 4, Spectrum(1, 2, 3)), err)) << err;
+    std::string hdr = read_bytes(dir.file("ok.hdr"));
+    dir.write("cut.hdr", hdr.substr(0, hdr.size() - 5));
+    EXPECT_EQ(read_error(dir.file("cut.hdr")), dir.file("cut.hdr") + prefix + dir.file("cut.hdr") +
+              "': truncated RGBE data in scanline 3 of 4\n");
+    dir.write("x.png", "\x89PNG\r\n\x1a\n garbage garbage");
+    const std::string png_msg = read_error(dir.file("x.png"));
+    EXPECT_EQ(png_msg.rfind(dir.file("x.png") + prefix + dir.file("x.png") + "': corrupt or unsupported image (", 0), 0u)
+        << png_msg;
+    dir.write("x.exr", "v/1\x01 not an exr file at all");
+    const std::string exr_msg = read_error(dir.file("x.exr"));
+    EXPECT_EQ(exr_msg.rfind(dir.file("x.exr") + prefix + dir.file("x.exr") + "': corrupt or truncated EXR file (", 0), 0u)
+        << exr_msg;
+}
+
+TEST(ImageIoErrors, EveryTruncationIsReportedCleanly) {
+    test::ScratchDir dir("img_trunc");
+    const Image img = test_image(19, 7, 4.0f, false, 6);
+    for (const char* ext : {"exr", "pfm", "hdr", "png"}) {
+        const std::string full_path = dir.file(std::string("full.") + ext);
+        std::string err;
+        ASSERT_TRUE(write_image(full_path, img, err)) << err;
+        const std::string bytes = read_bytes(full_path);
+        // Every prefix for the small formats; a spread of cut points is enough to cover the rest.
+        const size_t step = std::max<size_t>(1, bytes.size() / 300);
+        int accepted = 0;
+        // stb_image stops at the IEND tag and does not check its CRC: cutting only those final
+        // 4 bytes leaves every pixel intact, so the PNG cut points stop before them.
+        const size_t end = std::string_view(ext) == "png" ? bytes.size() - 4 : bytes.size();
+        for (size_t n = 0; n < end; n += step) {
+            std::string e;
+            if (decode_image(std::string_view(bytes).substr(0, n), ext, true, e)) {
+                ++accepted;
+                ADD_FAILURE() << ext << ": accepted a prefix of " << n << " of " << bytes.size() << " bytes";
+            }
+            else EXPECT_FALSE(e.empty());
+        }
+        EXPECT_EQ(accepted, 0) << ext;
+    }
+}
+
+TEST(ImageIoErrors, UnwritableOutputFailsWithAMessage) {
+    std::string err;
+    EXPECT_FALSE(write_image("/nonexistent_dir_neu/x.png", Image(2, 2), err));
+    EXPECT_EQ(err.rfind("cannot write image '/nonexistent_dir_neu/x.png': cannot create '/nonexistent_dir_neu/x.png.tmp.", 0), 0u)
+        << err;
+    EXPECT_NE(err.find("No such file or directory"), std::string::npos) << err;
+    EXPECT_FALSE(write_image("/tmp/x.gif", Image(2, 2), err));
+    EXPECT_EQ(err, "cannot write image '/tmp/x.gif': unsupported output format '.gif' (supported: .exr, .pfm, .hdr, .png)");
+}
+
+TEST(ImageIoErrors, ExistingFilesSurviveFailedWrites) {
+    test::ScratchDir dir("img_atomic");
+    const std::string target = dir.file("out.pfm");
+    dir.write("out.pfm", "precious");
+    std::string err;
+    // A failure before any byte is written (an image of the wrong size) leaves the file alone.
+    Image broken(4, 4);
+    broken.pixels.resize(3);
+    EXPECT_FALSE(write_image(target, broken, err));
+    EXPECT_NE(err.find("invalid image size 4x4 with 3 pixels"), std::string::npos) << err;
+    EXPECT_EQ(read_bytes(target), "precious");
+    // A failing rename (the target is a non-empty directory) leaves it and no temporary behind.
+    std::filesystem::create_directories(dir.file("d.pfm"));
+    dir.write("d.pfm/keep", "x");
+    EXPECT_FALSE(write_image(dir.file("d.pfm"), Image(2, 2), err));
+    EXPECT_NE(err.find("rename failed"), std::string::npos) << err;
+    EXPECT_TRUE(std::filesystem::exists(dir.file("d.pfm/keep")));
+    // Success replaces the file and leaves exactly the target (no *.tmp.*) in the folder.
+    ASSERT_TRUE(write_image(target, Image(2, 2, Spectrum(1)), err)) << err;
+    EXPECT_NE(read_bytes(target), "precious");
+    int files = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir.str())) {
+        ++files;
+        EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+    }
+    EXPECT_EQ(files, 2);  // out.pfm and d.pfm/
+}
