@@ -26,7 +26,9 @@ struct BsdfSample {
 //   std::optional<BsdfSample> sample(const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) const;
 //   bool is_delta() const;          // every lobe is a Dirac delta (mirror, smooth glass)
 //   bool has_transmission() const;
-//   Spectrum albedo() const;        // a colour for the albedo AOV and for photon/VPL heuristics
+//   bool has_delta_lobe() const;    // at least one lobe is a Dirac delta (smooth plastic)
+//   Spectrum albedo_color() const;  // a colour for the albedo AOV and for photon/VPL heuristics
+//                                   // (not albedo(): Lambert{.albedo = c} needs the data member name)
 // Reflective-only BSDFs are two-sided: for wo.z < 0 they act as if both directions were mirrored
 // through the surface (z -> -z). wi on the other side of the surface than wo gives zero for them.
 // Transmissive BSDFs treat +z as outside (eta = inside IOR / outside IOR). In Radiance mode,

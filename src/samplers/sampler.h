@@ -26,6 +26,12 @@ class Sampler {
     int samples_per_pixel() const { return spp_; }
 
   private:
+    uint64_t pixel_key() const;
+    float stratified_1d(int dim) const;
+    Vec2f stratified_2d(int dim) const;
+    float sobol_1d(int dim) const;
+    Vec2f sobol_2d(int dim) const;
+
     SamplerKind kind_;
     int spp_;
     uint64_t seed_;

@@ -1,0 +1,263 @@
+// Consistency of sample() with eval() and pdf(), reciprocity and adjointness, robustness at grazing
+// angles, and energy bounds of every BSDF (TESTING.md A3, A4). Relative tolerances are float ones.
+#include <gtest/gtest.h>
+
+#include "materials/bsdf_test_configs.h"
+#include "math/warps.h"
+
+using namespace neumann;
+using namespace neumann::test;
+
+namespace {
+
+bool close_rel(float a, float b, float rel, float abs_floor = 1e-7f) {
+    return std::abs(a - b) <= rel * std::max(std::abs(a), std::abs(b)) + abs_floor;
+}
+bool close_rel(const Spectrum& a, const Spectrum& b, float rel, float abs_floor = 1e-7f) {
+    return close_rel(a.r, b.r, rel, abs_floor) && close_rel(a.g, b.g, rel, abs_floor) && close_rel(a.b, b.b, rel, abs_floor);
+}
+std::string str(const Vec3f& v) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "(%.6f, %.6f, %.6f)", v.x, v.y, v.z);
+    return buf;
+}
+
+std::vector<Vec3f> test_wos() {
+    std::vector<Vec3f> w;
+    for (float c : test_cosines()) {
+        w.push_back(wo_from_cos(c));
+        w.push_back(-wo_from_cos(c));
+    }
+    return w;
+}
+
+}  // namespace
+
+TEST(BsdfConsistency, SampleMatchesEvalAndPdf) {
+    for (const NamedBsdf& nb : all_configs()) {
+        for (Transport mode : {Transport::Radiance, Transport::Importance}) {
+            for (const Vec3f& wo : test_wos()) {
+                Pcg32 rng = Pcg32::stream(test_seed(1), uint64_t(std::hash<std::string>{}(nb.name)), uint64_t(wo.z * 1e4f));
+                int mismatches = 0;
+                for (int i = 0; i < 20000; ++i) {
+                    const float ul = rng.next_float();
+                    const Vec2f u(rng.next_float(), rng.next_float());
+                    std::optional<BsdfSample> s = bsdf_sample(nb.bsdf, wo, ul, u, mode);
+                    if (!s) continue;
+                    ASSERT_TRUE(s->weight.is_valid()) << nb.name << " wo " << str(wo);
+                    ASSERT_NEAR(length(s->wi), 1.0f, 1e-4f) << nb.name;
+                    ASSERT_TRUE(s->pdf > 0 && std::isfinite(s->pdf)) << nb.name;
+                    ASSERT_EQ(s->is_transmission, s->wi.z * wo.z < 0) << nb.name << " wo " << str(wo) << " wi " << str(s->wi);
+                    if (s->is_delta) {
+                        ASSERT_LE(s->pdf, 1.0f) << nb.name;
+                        continue;
+                    }
+                    const float p = bsdf_pdf(nb.bsdf, wo, s->wi, mode);
+                    const Spectrum f = bsdf_eval(nb.bsdf, wo, s->wi, mode);
+                    if (!close_rel(p, s->pdf, 1e-4f) || !close_rel(f / s->pdf, s->weight, 1e-4f)) {
+                        if (++mismatches <= 3)
+                            ADD_FAILURE() << nb.name << " wo " << str(wo) << " wi " << str(s->wi) << ": pdf " << s->pdf << " vs "
+                                          << p << ", weight " << s->weight.r << " vs " << (f / s->pdf).r;
+                    }
+                }
+                EXPECT_EQ(mismatches, 0) << nb.name;
+            }
+        }
+    }
+}
+
+TEST(BsdfConsistency, ReciprocityAndAdjoint) {
+    // f(wo, wi) = f(wi, wo) for reflection; in general the importance BSDF is the adjoint of the
+    // radiance one: f_radiance(wo, wi) = f_importance(wi, wo) (Veach 1997, 5.2), which also covers
+    // the eta^2 scaling of refraction.
+    Pcg32 rng = Pcg32::stream(test_seed(2), 0);
+    for (const NamedBsdf& nb : glossy_configs()) {
+        int checked = 0;
+        for (int i = 0; i < 20000; ++i) {
+            const Vec3f wo = square_to_uniform_sphere(Vec2f(rng.next_float(), rng.next_float()));
+            const Vec3f wi = square_to_uniform_sphere(Vec2f(rng.next_float(), rng.next_float()));
+            if (std::abs(wo.z) < 1e-3f || std::abs(wi.z) < 1e-3f) continue;
+            const Spectrum f_oi = bsdf_eval(nb.bsdf, wo, wi, Transport::Radiance) / std::abs(wi.z);
+            const Spectrum f_io_adj = bsdf_eval(nb.bsdf, wi, wo, Transport::Importance) / std::abs(wo.z);
+            const float tol = 1e-5f;
+            ASSERT_TRUE(close_rel(f_oi, f_io_adj, tol, 1e-6f))
+                << nb.name << " wo " << str(wo) << " wi " << str(wi) << ": " << f_oi.r << " vs " << f_io_adj.r;
+            if (!bsdf_has_transmission(nb.bsdf)) {
+                const Spectrum f_io = bsdf_eval(nb.bsdf, wi, wo, Transport::Radiance) / std::abs(wo.z);
+                ASSERT_TRUE(close_rel(f_oi, f_io, 1e-5f, 1e-6f)) << nb.name << ": " << f_oi.r << " vs " << f_io.r;
+            }
+            if (!f_oi.is_black()) ++checked;
+        }
+        EXPECT_GT(checked, 100) << nb.name;  // the test must see non-zero values
+    }
+}
+
+TEST(BsdfConsistency, RadianceTransmissionScaledByEtaSquared) {
+    for (float eta : {1.5f, 1 / 1.5f}) {
+        const Dielectric glass{.eta = eta};
+        for (const Vec3f& wo : {wo_from_cos(0.8f), -wo_from_cos(0.8f)}) {
+            // u_lobe close to 1 always picks refraction (R < 1 at this angle).
+            auto r = glass.sample(wo, 0.999f, Vec2f(0.5f, 0.5f), Transport::Radiance);
+            auto m = glass.sample(wo, 0.999f, Vec2f(0.5f, 0.5f), Transport::Importance);
+            ASSERT_TRUE(r && m && r->is_transmission && m->is_transmission);
+            const float etap = wo.z > 0 ? eta : 1 / eta;
+            EXPECT_FLOAT_EQ(r->eta, etap);
+            EXPECT_FLOAT_EQ(m->weight.r, 1.0f);
+            EXPECT_FLOAT_EQ(r->weight.r, m->weight.r / (etap * etap));
+            // Snell's law for the refracted direction.
+            const float sin_o = sin_theta(wo), sin_i = sin_theta(r->wi);
+            EXPECT_NEAR(sin_o, etap * sin_i, 1e-5f);
+        }
+        const RoughDielectric rough{.eta = eta, .alpha = 0.3f};
+        Pcg32 rng = Pcg32::stream(test_seed(3), 0);
+        int transmitted = 0;
+        for (int i = 0; i < 2000; ++i) {
+            const Vec3f wo = wo_from_cos(0.1f + 0.8f * rng.next_float()) * (rng.next_float() < 0.5f ? -1.f : 1.f);
+            const Vec3f wi = square_to_uniform_sphere(Vec2f(rng.next_float(), rng.next_float()));
+            const Spectrum fr = rough.eval(wo, wi, Transport::Radiance), fi = rough.eval(wo, wi, Transport::Importance);
+            const float etap = wo.z * wi.z < 0 ? (wo.z > 0 ? eta : 1 / eta) : 1.f;
+            ASSERT_TRUE(close_rel(fr, fi / (etap * etap), 1e-6f, 0)) << fr.r << " vs " << fi.r / (etap * etap);
+            if (wo.z * wi.z < 0 && !fi.is_black()) ++transmitted;
+        }
+        EXPECT_GT(transmitted, 100);
+    }
+}
+
+TEST(BsdfConsistency, GrazingAndDegenerateDirections) {
+    const std::vector<Vec3f> hard = {Vec3f(1, 0, 0), Vec3f(0, 1, 0), normalize(Vec3f(1, 1, 1e-7f)), normalize(Vec3f(1, 0, -1e-7f)),
+                                     Vec3f(0, 0, 1), Vec3f(0, 0, -1), normalize(Vec3f(1e-8f, 0, 1))};
+    Pcg32 rng = Pcg32::stream(test_seed(4), 0);
+    for (const NamedBsdf& nb : all_configs()) {
+        for (const Vec3f& wo : hard) {
+            for (int i = 0; i < 2000; ++i) {
+                const float ul = rng.next_float();
+                const Vec2f u(rng.next_float(), rng.next_float());
+                auto s = bsdf_sample(nb.bsdf, wo, ul, u, Transport::Radiance);
+                if (wo.z == 0) {
+                    ASSERT_FALSE(s.has_value()) << nb.name;
+                }
+                if (s) {
+                    ASSERT_TRUE(s->weight.is_valid() && is_finite(s->wi) && std::isfinite(s->pdf)) << nb.name << " wo " << str(wo);
+                }
+                for (const Vec3f& wi : hard) {
+                    ASSERT_TRUE(bsdf_eval(nb.bsdf, wo, wi, Transport::Radiance).is_valid()) << nb.name;
+                    const float p = bsdf_pdf(nb.bsdf, wo, wi, Transport::Radiance);
+                    ASSERT_TRUE(std::isfinite(p) && p >= 0) << nb.name << " wo " << str(wo) << " wi " << str(wi);
+                }
+                // Also the extreme corners of the sample square.
+                for (Vec2f c : {Vec2f(0, 0), Vec2f(one_minus_epsilon, one_minus_epsilon), Vec2f(0, one_minus_epsilon)}) {
+                    auto t = bsdf_sample(nb.bsdf, wo, ul, c, Transport::Importance);
+                    if (t) {
+                        ASSERT_TRUE(t->weight.is_valid() && std::isfinite(t->pdf)) << nb.name;
+                    }
+                }
+            }
+        }
+    }
+}
+
+namespace {
+struct AlbedoEstimate {
+    Spectrum mean, se;
+    double reflected_fraction = 0;
+};
+AlbedoEstimate estimate_albedo(const Bsdf& b, const Vec3f& wo, Transport mode, int n, uint64_t seed) {
+    Pcg32 rng = Pcg32::stream(test_seed(seed), 11);
+    double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+    int reflected = 0;
+    for (int i = 0; i < n; ++i) {
+        const float ul = rng.next_float();
+        const Vec2f u(rng.next_float(), rng.next_float());
+        auto s = bsdf_sample(b, wo, ul, u, mode);
+        if (!s) continue;
+        if (!s->is_transmission) ++reflected;
+        for (int c = 0; c < 3; ++c) {
+            sum[c] += s->weight[c];
+            sum2[c] += double(s->weight[c]) * s->weight[c];
+        }
+    }
+    AlbedoEstimate e;
+    for (int c = 0; c < 3; ++c) {
+        const double m = sum[c] / n, var = std::max(0.0, sum2[c] / n - m * m);
+        e.mean[c] = float(m);
+        e.se[c] = float(std::sqrt(var / n));
+    }
+    e.reflected_fraction = double(reflected) / n;
+    return e;
+}
+}  // namespace
+
+TEST(BsdfEnergy, AlbedoAtMostOne) {
+    // White variants make the bound tight; Importance mode so refraction carries no eta^2 factor.
+    std::vector<NamedBsdf> configs = all_configs();
+    configs.push_back({"white lambert", Lambert{.albedo = Spectrum(1.f)}});
+    configs.push_back({"white phong n=1", Phong{.kd = Spectrum(0.5f), .ks = Spectrum(0.5f), .exponent = 1}});
+    configs.push_back({"white phong n=50", Phong{.kd = Spectrum(0.f), .ks = Spectrum(1.f), .exponent = 50}});
+    configs.push_back({"white rough plastic 0.8", Plastic{.albedo = Spectrum(1.f), .eta = 1.5f, .alpha = 0.8f}});
+    configs.push_back({"white rough plastic 0.05", Plastic{.albedo = Spectrum(1.f), .eta = 1.5f, .alpha = 0.05f}});
+    configs.push_back({"white rough conductor", RoughConductor{.alpha = 0.5f, .use_fresnel = false}});
+    uint64_t seed = 100;
+    for (const NamedBsdf& nb : configs) {
+        for (const Vec3f& wo : test_wos()) {
+            AlbedoEstimate a = estimate_albedo(nb.bsdf, wo, Transport::Importance, 50000, seed++);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_LE(a.mean[c] - 3 * a.se[c], 1.0f) << nb.name << " wo " << str(wo) << " albedo " << a.mean[c] << " +- " << a.se[c];
+            for (int c = 0; c < 3; ++c)
+                EXPECT_LE(a.mean[c], 1.0f + 3 * a.se[c] + 1e-6f) << nb.name << " wo " << str(wo) << " albedo " << a.mean[c] << " +- " << a.se[c];
+        }
+    }
+}
+
+TEST(BsdfEnergy, LosslessBsdfsConserveEnergy) {
+    uint64_t seed = 500;
+    const std::vector<NamedBsdf> lossless = {
+        {"white lambert", Lambert{.albedo = Spectrum(1.f)}},
+        {"mirror", Mirror{}},
+        {"glass 1.5", Dielectric{.eta = 1.5f}},
+        {"glass 1/1.5", Dielectric{.eta = 1 / 1.5f}},
+        // The smooth coating over a white base: E(wo) + (1 - E(wo)) = 1 exactly.
+        {"white smooth plastic", Plastic{.albedo = Spectrum(1.f), .eta = 1.5f, .alpha = 0}},
+    };
+    for (const NamedBsdf& nb : lossless) {
+        for (const Vec3f& wo : test_wos()) {
+            AlbedoEstimate a = estimate_albedo(nb.bsdf, wo, Transport::Importance, 50000, seed++);
+            EXPECT_NEAR(a.mean.r, 1.0f, 3 * a.se.r + 1e-4f) << nb.name << " wo " << str(wo);
+            if (std::holds_alternative<Dielectric>(nb.bsdf)) {
+                // Reflection is chosen with probability F.
+                const double F = fresnel_dielectric(wo.z, std::get<Dielectric>(nb.bsdf).eta);
+                EXPECT_NEAR(a.reflected_fraction, F, 4 * std::sqrt(F * (1 - F) / 50000) + 1e-6) << nb.name;
+            }
+        }
+    }
+    // The rough coating keeps a safety margin of 1e-3 below 1; it must not lose more than that.
+    for (float alpha : {0.05f, 0.3f, 0.8f}) {
+        const Bsdf p = Plastic{.albedo = Spectrum(1.f), .eta = 1.5f, .alpha = alpha};
+        for (float c : {0.999f, 0.5f}) {
+            AlbedoEstimate a = estimate_albedo(p, wo_from_cos(c), Transport::Importance, 100000, seed++);
+            EXPECT_GT(a.mean.r + 3 * a.se.r, 0.995f) << "rough plastic alpha " << alpha << " cos " << c;
+        }
+    }
+}
+
+TEST(BsdfPdf, IntegratesToAtMostOne) {
+    // The sharp lobes' integrals are checked by the chi-square tests (pdf_integral); quadrature to
+    // 1e-4 of them here would cost seconds.
+    for (const NamedBsdf& nb : glossy_configs()) {
+        if (nb.name.find("0.05") != std::string::npos || nb.name.find("n=200") != std::string::npos ||
+            nb.name.find("n=20 ") != std::string::npos || nb.name.find("dielectric alpha=0.3") != std::string::npos)
+            continue;
+        for (float c : {0.999f, 0.3f}) {
+            const Vec3f wo = wo_from_cos(c);
+            const double integral =
+                integrate_sphere([&](Vec3f wi) { return double(bsdf_pdf(nb.bsdf, wo, wi, Transport::Radiance)); }, 20, 40, 7);
+            EXPECT_LE(integral, 1 + 1e-3) << nb.name << " cos " << c;
+            if (std::holds_alternative<Lambert>(nb.bsdf)) {
+                EXPECT_NEAR(integral, 1.0, 1e-4) << nb.name;
+            }
+            if (auto* p = std::get_if<Plastic>(&nb.bsdf); p && p->alpha == 0) {
+                // Only the diffuse lobe has a density; the delta takes the rest.
+                EXPECT_NEAR(integral, 1 - p->specular_prob(wo.z), 1e-4) << nb.name;
+            }
+        }
+    }
+}
