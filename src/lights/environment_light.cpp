@@ -1,0 +1,136 @@
+// Environment light: equirectangular lookups, the (u, v) -> direction Jacobian 2 pi^2 sin(theta),
+// and emission from a disk that covers the scene's bounding sphere.
+#include "lights/environment_light.h"
+#include "lights/directional_light.h"
+#include "math/frame.h"
+#include "math/warps.h"
+
+namespace neumann {
+
+Vec2f EnvironmentLight::direction_to_uv(const Vec3f& d) {
+    float u = 0.5f + std::atan2(d.x, -d.z) * inv_two_pi;
+    if (!(u < 1)) u = 0;  // atan2 = pi wraps to the left edge
+    // atan2 of (sin, cos) keeps theta accurate near the poles, where acos(d.y) is not.
+    const float v = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y) * inv_pi;
+    return {clamp(u, 0.0f, one_minus_epsilon), clamp(v, 0.0f, one_minus_epsilon)};
+}
+
+Vec3f EnvironmentLight::uv_to_direction(Vec2f uv) {
+    const float theta = pi * uv.y, phi = two_pi * (uv.x - 0.5f);
+    const float sin_t = std::sin(theta);
+    return {sin_t * std::sin(phi), std::cos(theta), -sin_t * std::cos(phi)};
+}
+
+Spectrum EnvironmentLight::lookup(const Vec3f& d_local, float* pdf_w) const {
+    if (image.empty()) {
+        if (pdf_w) *pdf_w = uniform_sphere_pdf();
+        return scale;
+    }
+    const Vec2f uv = direction_to_uv(d_local);
+    if (pdf_w) {
+        // sin(theta) from the horizontal components stays accurate near the poles.
+        const float sin_t = std::sqrt(d_local.x * d_local.x + d_local.z * d_local.z);
+        const float pdf = sin_t > 0 ? distribution.pdf(uv) / (2 * pi * pi * sin_t) : 0.0f;
+        *pdf_w = std::isfinite(pdf) ? pdf : 0.0f;
+    }
+    // Same cell rule as Distribution2D (floor, clamped), so radiance and density name one pixel.
+    const int x = std::min(int(uv.x * float(image.width)), image.width - 1);
+    const int y = std::min(int(uv.y * float(image.height)), image.height - 1);
+    return scale * image.at(x, y);
+}
+
+Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir) const {
+    return lookup(normalize(to_world.inverse().vector(dir)), nullptr);
+}
+
+float EnvironmentLight::pdf_Li(const Vec3f&, const Vec3f& wi, const Vec3f&, const Vec3f&) const {
+    float pdf = 0;
+    lookup(normalize(to_world.inverse().vector(wi)), &pdf);
+    return pdf;
+}
+
+LightSample EnvironmentLight::sample_Li(const Vec3f& ref_p, Vec2f u) const {
+    LightSample s;
+    Vec3f wi;
+    if (image.empty()) {
+        wi = normalize(to_world.vector(square_to_uniform_sphere(u)));
+    } else {
+        Distribution2DSample ds = distribution.sample(u);
+        if (!(ds.pdf > 0)) return s;
+        // The pole itself (v = 0, reached by u.y = 0, e.g. the first point of a Sobol sequence) has
+        // no finite density over directions; step off it by 2^-24 in v, inside the same pixel row.
+        ds.point.y = std::max(ds.point.y, 0x1p-24f);
+        wi = normalize(to_world.vector(uv_to_direction(ds.point)));
+    }
+    // Density and radiance are evaluated for the returned direction itself (through the same
+    // world-to-local path as pdf_Li and Le_infinite), so later queries for it agree exactly.
+    float pdf = 0;
+    s.radiance = lookup(normalize(to_world.inverse().vector(wi)), &pdf);
+    if (!(pdf > 0)) return LightSample{};
+    s.pdf_w = pdf;
+    s.wi = wi;
+    s.distance = infinity;
+    s.p_light = ref_p + wi * (4 * scene_radius);
+    s.n_light = -wi;
+    return s;
+}
+
+EmitSample EnvironmentLight::sample_Le(Vec2f u_pos, Vec2f u_dir) const {
+    EmitSample e;
+    const LightSample dir = sample_Li(scene_center, u_dir);
+    if (!(dir.pdf_w > 0)) return e;
+    const Frame frame(dir.wi);
+    const Vec2f d = square_to_disk_concentric(u_pos);
+    const Vec3f origin = scene_center + (dir.wi + frame.s * d.x + frame.t * d.y) * scene_radius;
+    e.ray = Ray{origin, -dir.wi};
+    e.n_light = -dir.wi;
+    e.Le = dir.radiance;
+    e.pdf_pos_a = 1 / (pi * sqr(scene_radius));
+    e.pdf_dir_w = dir.pdf_w;
+    return e;
+}
+
+void EnvironmentLight::pdf_Le(const Ray& ray, const Vec3f&, float& pdf_pos_a, float& pdf_dir_w) const {
+    pdf_pos_a = 1 / (pi * sqr(scene_radius));
+    pdf_dir_w = pdf_Li(ray.o, -normalize(ray.d), {}, {});
+}
+
+void EnvironmentLight::preprocess(const Bounds3f& scene_bounds) {
+    detail::scene_sphere(scene_bounds, scene_center, scene_radius);
+}
+
+EnvironmentLight make_environment(const Spectrum& radiance_scale, Image image, const Transform& to_world) {
+    EnvironmentLight env;
+    env.scale = radiance_scale;
+    env.to_world = to_world;
+    if (image.empty() || image.width <= 0 || image.height <= 0) {
+        env.integral_Le = radiance_scale * four_pi;
+        return env;
+    }
+    const int w = image.width, h = image.height;
+    std::vector<float> weights(size_t(w) * size_t(h));
+    Spectrum integral;
+    for (int y = 0; y < h; ++y) {
+        // Row y spans theta in [pi y / h, pi (y + 1) / h]: solid angle per pixel is
+        // (2 pi / w)(cos theta0 - cos theta1); its mean sin(theta) weights the row.
+        const double t0 = pi * double(y) / h, t1 = pi * double(y + 1) / h;
+        const double dcos = std::cos(t0) - std::cos(t1);
+        const float mean_sin = float(dcos / (t1 - t0));
+        const float pixel_sr = float(2 * double(pi) / w * dcos);
+        Spectrum row_sum;
+        for (int x = 0; x < w; ++x) {
+            Spectrum& px = image.at(x, y);
+            for (int c = 0; c < 3; ++c)
+                if (!(std::isfinite(px[c]) && px[c] > 0)) px[c] = 0;
+            weights[size_t(y) * size_t(w) + size_t(x)] = (radiance_scale * px).luminance() * mean_sin;
+            row_sum += px;
+        }
+        integral += row_sum * pixel_sr;
+    }
+    env.integral_Le = integral * radiance_scale;
+    env.distribution = Distribution2D(weights, w, h);
+    env.image = std::move(image);
+    return env;
+}
+
+}  // namespace neumann

@@ -1,0 +1,32 @@
+// The records light sampling hands to integrators: a direct-lighting sample seen from a shading
+// point (next-event estimation) and an emitted ray for light paths (pbrt-v3 12.1, 16.1; Veach 1997 ch. 8).
+#pragma once
+#include "math/ray.h"
+#include "math/spectrum.h"
+
+namespace neumann {
+
+/// A point (or direction) on a light chosen as seen from a reference point.
+struct LightSample {
+    Spectrum radiance;     // arriving along -wi at the reference point; not divided by pdf_w. For a
+                           // point/spot light: intensity / distance^2; directional: irradiance.
+    Vec3f wi;              // unit, from the reference point toward the light
+    float distance = 0;    // to p_light; infinity for directional and environment lights
+    float pdf_w = 0;       // solid-angle density of wi; 0 = no sample; 1 for delta lights
+    Vec3f p_light;         // point on the light (infinite lights: a point beyond the scene bounds)
+    Vec3f n_light;         // surface normal at p_light (infinite lights: -wi; point/spot: zero)
+    bool is_delta = false; // pdf_w is a convention, not a density (point, spot, directional)
+};
+
+/// A ray leaving a light, as light tracing, photon mapping and BDPT start their paths.
+struct EmitSample {
+    Ray ray;               // unit direction, tmin 0
+    Vec3f n_light;         // surface normal at the origin; zero for point and spot lights
+    Spectrum Le;           // radiance (area, environment), intensity (point, spot) or irradiance
+                           // (directional); not divided by the pdfs
+    float pdf_pos_a = 0;   // area density of the origin; 1 for delta positions (point, spot)
+    float pdf_dir_w = 0;   // solid-angle density of the direction; 1 for delta directions
+    bool delta_pos = false, delta_dir = false;
+};
+
+}  // namespace neumann
