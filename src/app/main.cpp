@@ -1,0 +1,65 @@
+// The neumann command line: `neumann render SCENE.json ...` and `neumann info SCENE.json`.
+// The only place allowed to exit(): library code reports into Diagnostics and returns.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "app/render_command.h"
+
+namespace {
+
+std::atomic<bool> g_cancel{false};
+
+extern "C" void on_sigint(int) {
+    // A second Ctrl-C aborts at once; the first finishes the current pass and writes the image.
+    if (g_cancel.exchange(true)) std::_Exit(130);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace neumann;
+    // Installed first so that an early Ctrl-C also ends in a clean, written image.
+    std::signal(SIGINT, on_sigint);
+    CLI::App app{"neumann: a physically based renderer"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "neumann 0.1.0");
+
+    RenderArgs args;
+    auto* render = app.add_subcommand("render", "Render a scene to an image");
+    render->add_option("scene", args.scene, "Scene file (JSON)")->required();
+    render->add_option("-o,--output", args.output, "Output image: .exr/.pfm (linear float), .hdr (RGBE), .png (tone-mapped sRGB)");
+    render->add_option("--integrator", args.integrator, "Integrator: path, ao, normals, albedo");
+    render->add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
+    render->add_option("--time", args.time_s, "Time budget in seconds (whole passes)")->check(CLI::PositiveNumber);
+    render->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
+    render->add_option("--seed", args.seed, "Random seed");
+    render->add_option("--max-depth", args.max_depth, "Maximum number of scattering events")->check(CLI::Range(0, 1 << 16));
+    render->add_option("--resolution", args.resolution, "Image size WxH, e.g. 640x480");
+    render->add_option("--accel", args.accel, "Acceleration structure: bvh, bvh-sbvh, kdtree, embree, bruteforce");
+    render->add_option("--sampler", args.sampler, "Sampler: independent, stratified, sobol");
+    render->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
+    render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
+
+    InfoArgs info_args;
+    auto* info = app.add_subcommand("info", "Describe a scene: shapes, triangles, lights, materials, bounds");
+    info->add_option("scene", info_args.scene, "Scene file (JSON)")->required();
+    info->add_option("--accel", info_args.accel, "Acceleration structure to build and time");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        int rc = app.exit(e);
+        return rc == 0 ? 0 : 2;
+    }
+
+    if (*render) {
+        args.cancel = &g_cancel;
+        return run_render(args);
+    }
+    if (*info) return run_info(info_args);
+    return 2;
+}

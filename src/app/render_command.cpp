@@ -1,0 +1,221 @@
+#include "app/render_command.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "app/progress_bar.h"
+#include "core/parallel.h"
+#include "film/io/image_io.h"
+#include "film/tonemap.h"
+#include "integrators/integrator.h"
+#include "scene/scene_loader.h"
+
+namespace neumann {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void print_error(const std::string& msg) { std::fprintf(stderr, "neumann: error: %s\n", msg.c_str()); }
+
+std::string lower_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+bool parse_resolution(const std::string& s, int& w, int& h) {
+    int a = 0, b = 0;
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &x, &b, &extra) != 3 || (x != 'x' && x != 'X')) return false;
+    if (a < 1 || b < 1 || a > 16384 || b > 16384) return false;
+    w = a;
+    h = b;
+    return true;
+}
+
+/// Fails early (before a long render) when the output cannot be created.
+bool check_writable(const std::string& path, std::string& error) {
+    fs::path p(path);
+    fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) { error = "output folder '" + dir.string() + "' does not exist"; return false; }
+    if (fs::is_directory(p, ec)) { error = "output '" + path + "' is a folder"; return false; }
+    std::string probe = path + ".probe." + std::to_string(::getpid());
+    std::FILE* f = std::fopen(probe.c_str(), "wb");
+    if (!f) { error = "cannot write to '" + path + "': " + std::strerror(errno); return false; }
+    std::fclose(f);
+    fs::remove(probe, ec);
+    return true;
+}
+
+bool write_text_atomically(const std::string& path, const std::string& text, std::string& error) {
+    std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        if (!out) { error = "cannot write '" + path + "': " + std::strerror(errno); return false; }
+        out << text;
+        if (!out.good()) { error = "cannot write '" + path + "'"; fs::remove(tmp); return false; }
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) { error = "cannot rename '" + tmp + "' to '" + path + "': " + ec.message(); fs::remove(tmp, ec); return false; }
+    return true;
+}
+
+std::string json_escape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '"' || c == '\\') { o += '\\'; o += c; }
+        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
+        else o += c;
+    }
+    return o;
+}
+
+}  // namespace
+
+int run_render(const RenderArgs& args) {
+    Diagnostics diag;
+    SceneLoadOptions load;
+    if (args.accel && !parse_accel_kind(*args.accel, load.accel)) {
+        print_error("unknown --accel '" + *args.accel + "' (expected bvh, bvh-sbvh, kdtree, embree or bruteforce)");
+        return 2;
+    }
+    int width = 0, height = 0;
+    if (args.resolution && !parse_resolution(*args.resolution, width, height)) {
+        print_error("--resolution must look like WIDTHxHEIGHT with both in [1, 16384], got '" + *args.resolution + "'");
+        return 2;
+    }
+    SamplerKind sampler_kind{};
+    if (args.sampler && !parse_sampler_kind(*args.sampler, sampler_kind)) {
+        print_error("unknown --sampler '" + *args.sampler + "' (expected independent, stratified or sobol)");
+        return 2;
+    }
+    std::string output = args.output.empty() ? fs::path(args.scene).stem().string() + ".png" : args.output;
+    std::string ext = lower_extension(output);
+    if (ext != ".exr" && ext != ".pfm" && ext != ".hdr" && ext != ".png") {
+        print_error("unsupported output format '" + ext + "' for '" + output + "' (expected .exr, .pfm, .hdr or .png)");
+        return 2;
+    }
+    std::string io_error;
+    if (!check_writable(output, io_error)) { print_error(io_error); return 2; }
+    if (args.stats && !check_writable(*args.stats, io_error)) { print_error(io_error); return 2; }
+    set_thread_count(args.threads.value_or(0));
+
+    auto scene = load_scene(args.scene, diag, load);
+    diag.print(stderr);
+    if (!scene) return 2;
+
+    RenderSettings& s = scene->settings;
+    if (args.integrator) s.integrator = *args.integrator;
+    if (args.sampler) s.sampler = sampler_kind;
+    if (args.resolution) {
+        CameraDesc d = scene->camera.desc();
+        d.width = width;
+        d.height = height;
+        scene->camera = Camera(d);
+    }
+    auto integrator = make_integrator(s.integrator);
+    if (!integrator) {
+        std::string names;
+        for (const auto& n : integrator_names()) names += (names.empty() ? "" : ", ") + n;
+        print_error("unknown integrator '" + s.integrator + "' (available: " + names + ")");
+        return 2;
+    }
+
+    RenderOptions opt;
+    opt.seed = args.seed.value_or(s.seed);
+    opt.max_depth = args.max_depth.value_or(s.max_depth);
+    opt.time_budget_s = args.time_s.value_or(0);
+    opt.spp = args.spp.value_or(args.time_s ? 0 : s.spp);
+    opt.cancel = args.cancel;
+    ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO));
+    opt.progress = [&](const RenderProgress& p) { bar.update(p); };
+
+    RenderResult result = integrator->render(*scene, opt);
+    bar.finish();
+    if (result.cancelled && !args.quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
+
+    // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
+    const Image out_image = ext == ".png" ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
+    if (!write_image(output, out_image, io_error)) { print_error(io_error); return 1; }
+
+    double sps = result.seconds > 0 ? double(result.samples) / result.seconds : 0;
+    if (args.stats) {
+        char buf[1024];
+        std::snprintf(buf, sizeof buf,
+                      "{\n  \"integrator\": \"%s\",\n  \"spp\": %d,\n  \"seconds\": %.6f,\n  \"threads\": %d,\n"
+                      "  \"rays\": %llu,\n  \"samples\": %llu,\n  \"samples_per_second\": %.3f,\n  \"rays_per_second\": %.3f,\n"
+                      "  \"invalid_samples\": %llu,\n  \"resolution\": [%d, %d],\n  \"accel\": \"%s\",\n"
+                      "  \"accel_build_ms\": %.3f,\n  \"triangles\": %zu,\n  \"cancelled\": %s,\n  \"scene\": \"%s\",\n  \"output\": \"%s\"\n}\n",
+                      integrator->name(), result.spp, result.seconds, thread_count(),
+                      static_cast<unsigned long long>(result.rays), static_cast<unsigned long long>(result.samples), sps,
+                      result.seconds > 0 ? double(result.rays) / result.seconds : 0.0,
+                      static_cast<unsigned long long>(result.invalid_samples), scene->camera.width(), scene->camera.height(),
+                      scene->accel() ? scene->accel()->name() : "none", scene->accel_build_ms, scene->triangle_count(),
+                      result.cancelled ? "true" : "false", json_escape(args.scene).c_str(), json_escape(output).c_str());
+        if (!write_text_atomically(*args.stats, buf, io_error)) { print_error(io_error); return 1; }
+    }
+    if (!args.quiet) {
+        std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s, %.2f Msamples/s, %.2f Mrays/s)\n",
+                     fs::absolute(output).string().c_str(), scene->camera.width(), scene->camera.height(),
+                     integrator->name(), result.spp, format_duration(result.seconds).c_str(), sps * 1e-6,
+                     result.seconds > 0 ? double(result.rays) / result.seconds * 1e-6 : 0.0);
+        if (result.invalid_samples > 0)
+            std::fprintf(stderr, "neumann: warning: %llu invalid (NaN/inf/negative) samples were discarded\n",
+                         static_cast<unsigned long long>(result.invalid_samples));
+    }
+    return 0;
+}
+
+int run_info(const InfoArgs& args) {
+    Diagnostics diag;
+    SceneLoadOptions load;
+    if (!parse_accel_kind(args.accel, load.accel)) {
+        print_error("unknown --accel '" + args.accel + "'");
+        return 2;
+    }
+    auto scene = load_scene(args.scene, diag, load);
+    diag.print(stderr);
+    if (!scene) return 2;
+    const Scene& sc = *scene;
+    size_t area = 0, point = 0, spot = 0, dir = 0, env = 0;
+    for (const Light& l : sc.lights) {
+        std::visit([&](const auto& x) {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, TriangleLight> || std::is_same_v<T, SphereLight>) ++area;
+            else if constexpr (std::is_same_v<T, PointLight>) ++point;
+            else if constexpr (std::is_same_v<T, SpotLight>) ++spot;
+            else if constexpr (std::is_same_v<T, DirectionalLight>) ++dir;
+            else ++env;
+        }, l);
+    }
+    Bounds3f b = sc.bounds();
+    AccelStats st = sc.accel()->stats();
+    std::printf("scene        %s\n", args.scene.c_str());
+    std::printf("camera       %dx%d, fov %.2f deg%s\n", sc.camera.width(), sc.camera.height(), double(sc.camera.desc().fov_deg),
+                sc.camera.is_pinhole() ? "" : ", thin lens");
+    std::printf("triangles    %zu\n", sc.triangle_count());
+    std::printf("spheres      %zu\n", sc.spheres.size());
+    std::printf("materials    %zu\n", sc.materials.size() - 1);
+    std::printf("textures     %zu\n", sc.textures.size());
+    std::printf("lights       %zu (area %zu, point %zu, spot %zu, directional %zu, environment %zu)\n", sc.lights.size(),
+                area, point, spot, dir, env);
+    std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", double(b.lo.x), double(b.lo.y), double(b.lo.z), double(b.hi.x),
+                double(b.hi.y), double(b.hi.z));
+    std::printf("accel        %s: built in %.2f ms, %zu nodes, %.1f bytes/triangle, SAH cost %.2f, %zu triangles skipped\n",
+                sc.accel()->name(), sc.accel_build_ms, st.node_count,
+                sc.triangle_count() ? double(st.bytes) / double(sc.triangle_count()) : 0.0, st.sah_cost, st.skipped_triangles);
+    std::printf("settings     integrator %s, %d spp, max depth %d, sampler %s, seed %llu\n", sc.settings.integrator.c_str(),
+                sc.settings.spp, sc.settings.max_depth, sampler_kind_name(sc.settings.sampler),
+                static_cast<unsigned long long>(sc.settings.seed));
+    return 0;
+}
+
+}  // namespace neumann

@@ -1,0 +1,30 @@
+// The two commands of the neumann executable; each returns the process exit code
+// (0 success, 1 failure while rendering or writing, 2 bad input).
+#pragma once
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace neumann {
+
+struct RenderArgs {
+    std::string scene;
+    std::string output;              // default: the scene's name with .png beside the working folder
+    std::optional<std::string> integrator, resolution, accel, sampler, stats;
+    std::optional<int> spp, threads, max_depth;
+    std::optional<uint64_t> seed;
+    std::optional<double> time_s;
+    bool quiet = false;
+    const std::atomic<bool>* cancel = nullptr;
+};
+
+struct InfoArgs {
+    std::string scene;
+    std::string accel = "bvh";
+};
+
+int run_render(const RenderArgs& args);
+int run_info(const InfoArgs& args);
+
+}  // namespace neumann

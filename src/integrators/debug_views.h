@@ -1,0 +1,31 @@
+// Debug views: ambient occlusion, shading normals and albedo at the first hit.
+#pragma once
+#include "integrators/pixel_integrator.h"
+
+namespace neumann {
+
+/// Fraction of the cosine-weighted hemisphere unoccluded within a distance (scene diagonal / 10 by default).
+class AoIntegrator : public PixelIntegrator {
+  public:
+    const char* name() const override { return "ao"; }
+  protected:
+    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override;
+};
+
+/// Shading normal mapped from [-1, 1] to [0, 1].
+class NormalsIntegrator : public PixelIntegrator {
+  public:
+    const char* name() const override { return "normals"; }
+  protected:
+    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override;
+};
+
+/// The BSDF's albedo at the first hit (emission for emitters, black for misses).
+class AlbedoIntegrator : public PixelIntegrator {
+  public:
+    const char* name() const override { return "albedo"; }
+  protected:
+    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override;
+};
+
+}  // namespace neumann

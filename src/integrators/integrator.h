@@ -1,0 +1,52 @@
+// The entry point every light-transport algorithm shares: render(scene, options) with a common
+// sample budget, time budget, cancellation, progress report and statistics.
+#pragma once
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+#include "film/image.h"
+#include "scene/scene.h"
+
+namespace neumann {
+
+struct RenderProgress {
+    double fraction = 0;          // of the sample budget, or of the time budget when that ends first
+    double elapsed_s = 0;
+    double eta_s = 0;
+    double samples_per_second = 0;
+    int spp_done = 0;
+};
+
+struct RenderOptions {
+    int spp = 16;                 // samples per pixel to reach (with a time budget: a cap, 0 = none)
+    double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
+    uint64_t seed = 1;
+    int max_depth = 8;            // scattering events (0 = emitters seen directly)
+    const std::atomic<bool>* cancel = nullptr;   // checked between passes
+    std::function<void(const RenderProgress&)> progress;
+};
+
+struct RenderResult {
+    Image image;                  // linear radiance
+    int spp = 0;                  // samples per pixel completed
+    double seconds = 0;           // wall time spent rendering
+    uint64_t rays = 0;            // closest-hit and shadow rays traced
+    uint64_t samples = 0;         // camera samples (pixels x spp)
+    uint64_t invalid_samples = 0; // NaN, infinite or negative estimates rejected before the film
+    bool cancelled = false;
+};
+
+class Integrator {
+  public:
+    virtual ~Integrator() = default;
+    virtual RenderResult render(const Scene& scene, const RenderOptions& options) const = 0;
+    virtual const char* name() const = 0;
+};
+
+/// The integrator with that name ("path", "ao", "normals", "albedo"), or nullptr.
+std::unique_ptr<Integrator> make_integrator(const std::string& name);
+std::vector<std::string> integrator_names();
+
+}  // namespace neumann

@@ -1,0 +1,104 @@
+// Unidirectional path tracing with next-event estimation, MIS between BSDF and light sampling
+// (power heuristic), and Russian roulette (Veach 1997, ch. 9; pbrt-v4 13.4). docs/integrators.md.
+#include "integrators/path.h"
+
+#include "integrators/surface.h"
+
+namespace neumann {
+
+Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& sampler, const RenderOptions& options,
+                            PathCounters& counters) const {
+    Spectrum L(0.0f), beta(1.0f);
+    Ray ray = camera_ray;
+    bool specular_bounce = true;   // the last vertex was the camera or a delta lobe: no MIS for emitters
+    float prev_pdf_w = 0;          // solid-angle pdf of the BSDF sample that produced ray
+    Vec3f prev_p = ray.o;
+    float eta_scale = 1;           // undoes radiance compression for Russian roulette
+    const int max_depth = options.max_depth;
+    const RenderSettings& settings = scene.settings;
+
+    for (int depth = 0;; ++depth) {
+        SurfaceHit hit;
+        if (!scene.intersect(ray, hit)) {
+            for (int li : scene.infinite_lights) {
+                const Light& light = scene.lights[size_t(li)];
+                Spectrum Le = Le_infinite(light, ray.d);
+                if (Le.is_black()) continue;
+                if (specular_bounce) { L += beta * Le; continue; }
+                float light_pdf = pdf_Li(light, prev_p, ray.d, {}, {}) * scene.light_sampler.pmf(li);
+                L += beta * Le * power_heuristic(prev_pdf_w, light_pdf);
+            }
+            break;
+        }
+
+        // ---- emission found by the camera ray or by BSDF sampling
+        if (hit.light >= 0) {
+            const Light& light = scene.lights[size_t(hit.light)];
+            Spectrum Le = L_emitted(light, hit.ng, -ray.d);
+            if (!Le.is_black()) {
+                if (specular_bounce) L += beta * Le;
+                else {
+                    float light_pdf = pdf_Li(light, prev_p, ray.d, hit.p, hit.ng) * scene.light_sampler.pmf(hit.light);
+                    L += beta * Le * power_heuristic(prev_pdf_w, light_pdf);
+                }
+            }
+        }
+        if (depth >= max_depth) break;
+
+        SurfaceBsdf bsdf(scene, hit);
+        const Vec3f wo = -ray.d;
+
+        // ---- next-event estimation
+        if (!bsdf.is_delta() && scene.light_sampler.size() > 0) {
+            float pick_prob;
+            float u_light = sampler.get_1d();
+            Vec2f u_pos = sampler.get_2d();
+            int li = scene.light_sampler.sample(u_light, pick_prob);
+            if (li >= 0 && pick_prob > 0) {
+                const Light& light = scene.lights[size_t(li)];
+                LightSample ls = sample_Li(light, hit.p, u_pos);
+                if (ls.pdf_w > 0 && !ls.radiance.is_black()) {
+                    Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
+                    if (!f.is_black()) {
+                        Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
+                        ++counters.rays;
+                        if (!scene.occluded(shadow)) {
+                            float light_pdf = ls.pdf_w * pick_prob;
+                            float w = ls.is_delta ? 1.0f : power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi, Transport::Radiance));
+                            L += beta * f * ls.radiance * (w / light_pdf);
+                        }
+                    }
+                }
+            }
+        } else {
+            // Keep the sample dimensions aligned whatever the BSDF.
+            sampler.get_1d();
+            sampler.get_2d();
+        }
+
+        // ---- continue the path by BSDF sampling
+        float u_lobe = sampler.get_1d();
+        Vec2f u_dir = sampler.get_2d();
+        auto bs = bsdf.sample(wo, u_lobe, u_dir, Transport::Radiance);
+        if (!bs) break;
+        beta *= bs->weight;
+        specular_bounce = bs->is_delta;
+        prev_pdf_w = bs->pdf;
+        prev_p = hit.p;
+        if (bs->is_transmission) eta_scale *= sqr(bs->eta);
+
+        // ---- Russian roulette on the throughput (with radiance compression undone)
+        float u_rr = sampler.get_1d();
+        if (settings.rr && depth + 1 >= settings.rr_depth) {
+            float q = std::max(0.0f, 1.0f - (beta * eta_scale).max_component());
+            if (u_rr < q) break;
+            beta = beta / (1 - q);
+        }
+        if (beta.is_black()) break;
+        ray = spawn_ray(hit, bs->wi);
+        ++counters.rays;
+    }
+    return L;
+}
+
+}  // namespace neumann

@@ -1,0 +1,186 @@
+#include "scene/scene.h"
+
+#include <chrono>
+
+namespace neumann {
+
+Spectrum Texture::lookup(Vec2f uv) const {
+    if (image.empty()) return Spectrum(1.0f);
+    float x = (uv.x - std::floor(uv.x)) * float(image.width) - 0.5f;
+    float y = (1 - (uv.y - std::floor(uv.y))) * float(image.height) - 0.5f;
+    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    float fx = x - float(x0), fy = y - float(y0);
+    auto texel = [&](int xi, int yi) {
+        xi = ((xi % image.width) + image.width) % image.width;
+        yi = ((yi % image.height) + image.height) % image.height;
+        return image.at(xi, yi);
+    };
+    return (1 - fy) * ((1 - fx) * texel(x0, y0) + fx * texel(x0 + 1, y0)) +
+           fy * ((1 - fx) * texel(x0, y0 + 1) + fx * texel(x0 + 1, y0 + 1));
+}
+
+void Scene::finalize(AccelKind accel_kind) {
+    TriangleInput input{positions, indices};
+    auto t0 = std::chrono::steady_clock::now();
+    accel_ = build_accel(accel_kind, input);
+    if (!accel_) accel_ = build_accel(AccelKind::Bvh, input);
+    accel_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    bounds_ = accel_->bounds();
+    for (const auto& s : spheres) {
+        bounds_.extend(s.center - Vec3f(s.radius));
+        bounds_.extend(s.center + Vec3f(s.radius));
+    }
+    if (bounds_.empty()) bounds_ = Bounds3f{Vec3f(-1), Vec3f(1)};
+    infinite_lights.clear();
+    for (size_t i = 0; i < lights.size(); ++i) {
+        preprocess_light(lights[i], bounds_);
+        if (is_infinite_light(lights[i])) infinite_lights.push_back(int(i));
+    }
+    light_sampler.build(lights);
+}
+
+namespace {
+
+// Ray/sphere in double precision; returns the nearest t in (tmin, tmax).
+bool intersect_sphere(const Sphere& s, const Ray& ray, float tmax, float& t_out) {
+    double ox = double(ray.o.x) - s.center.x, oy = double(ray.o.y) - s.center.y, oz = double(ray.o.z) - s.center.z;
+    double dx = ray.d.x, dy = ray.d.y, dz = ray.d.z;
+    double a = dx * dx + dy * dy + dz * dz;
+    double b = 2 * (dx * ox + dy * oy + dz * oz);
+    double c = ox * ox + oy * oy + oz * oz - double(s.radius) * s.radius;
+    double disc = b * b - 4 * a * c;
+    if (!(disc >= 0) || a == 0) return false;
+    double root = std::sqrt(disc);
+    double q = b < 0 ? -0.5 * (b - root) : -0.5 * (b + root);
+    double t0 = q / a, t1 = q != 0 ? c / q : t0;
+    if (t0 > t1) std::swap(t0, t1);
+    double t = t0;
+    if (!(t > ray.tmin) || !(t < tmax)) {
+        t = t1;
+        if (!(t > ray.tmin) || !(t < tmax)) return false;
+    }
+    t_out = float(t);
+    return true;
+}
+
+bool ray_is_finite(const Ray& r) {
+    return is_finite(r.o) && is_finite(r.d) && !std::isnan(r.tmax) && !std::isnan(r.tmin);
+}
+
+}  // namespace
+
+bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
+    if (!ray_is_finite(ray)) return false;
+    Hit h;
+    bool found = accel_->intersect(ray, h);
+    float tmax = found ? h.t : ray.tmax;
+    int sphere_hit = -1;
+    for (size_t i = 0; i < spheres.size(); ++i) {
+        float t;
+        if (intersect_sphere(spheres[i], ray, tmax, t)) { tmax = t; sphere_hit = int(i); }
+    }
+    if (sphere_hit >= 0) {
+        const Sphere& s = spheres[size_t(sphere_hit)];
+        Vec3f p = ray.at(tmax);
+        Vec3f rel = p - s.center;
+        float len = length(rel);
+        Vec3f n = len > 0 ? rel / len : Vec3f(0, 1, 0);
+        rel = n * s.radius;  // reproject onto the surface
+        p = s.center + rel;
+        hit.t = tmax;
+        hit.p = p;
+        hit.p_error = gamma_bound(5) * abs(rel) + gamma_bound(1) * abs(p);
+        hit.ng = hit.ns = n;
+        float phi = std::atan2(n.z, n.x);
+        hit.uv = Vec2f(phi < 0 ? (phi + two_pi) * inv_two_pi : phi * inv_two_pi, safe_acos(n.y) * inv_pi);
+        hit.material = s.material;
+        hit.light = s.light;
+        hit.prim = uint32_t(triangle_count() + size_t(sphere_hit));
+        hit.shading = Frame(n);
+        return true;
+    }
+    if (!found) return false;
+    const uint32_t* idx = &indices[size_t(h.prim) * 3];
+    const Vec3f &p0 = positions[idx[0]], &p1 = positions[idx[1]], &p2 = positions[idx[2]];
+    float b0 = 1 - h.u - h.v, b1 = h.u, b2 = h.v;
+    hit.t = h.t;
+    hit.p = b0 * p0 + b1 * p1 + b2 * p2;
+    hit.p_error = gamma_bound(7) * (abs(b0 * p0) + abs(b1 * p1) + abs(b2 * p2));
+    Vec3f ng = cross(p1 - p0, p2 - p0);
+    float ng_len = length(ng);
+    hit.ng = ng_len > 0 ? ng / ng_len : Vec3f(0, 0, 1);
+    Vec3f ns = b0 * normals[idx[0]] + b1 * normals[idx[1]] + b2 * normals[idx[2]];
+    float ns_len2 = length_squared(ns);
+    if (ns_len2 > 1e-12f && std::isfinite(ns_len2)) {
+        ns = ns / std::sqrt(ns_len2);
+        if (dot(ns, hit.ng) < 0) ns = -ns;
+    } else {
+        ns = hit.ng;
+    }
+    hit.ns = ns;
+    hit.uv = b0 * uvs[idx[0]] + b1 * uvs[idx[1]] + b2 * uvs[idx[2]];
+    hit.material = tri_material[h.prim];
+    hit.light = tri_light[h.prim];
+    hit.prim = h.prim;
+    hit.shading = Frame(ns);
+    return true;
+}
+
+bool Scene::occluded(const Ray& ray) const {
+    if (!ray_is_finite(ray)) return false;
+    if (accel_->occluded(ray)) return true;
+    for (const auto& s : spheres) {
+        float t;
+        if (intersect_sphere(s, ray, ray.tmax, t)) return true;
+    }
+    return false;
+}
+
+Bsdf Scene::bsdf_at(const SurfaceHit& hit) const {
+    const Material& m = materials[hit.material];
+    if (m.albedo_texture < 0) return m.bsdf;
+    Bsdf b = m.bsdf;
+    Spectrum tex = textures[size_t(m.albedo_texture)].lookup(hit.uv);
+    std::visit([&](auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Lambert>) x.albedo = x.albedo * tex;
+        else if constexpr (std::is_same_v<T, Phong>) x.kd = x.kd * tex;
+        else if constexpr (std::is_same_v<T, Plastic>) x.albedo = x.albedo * tex;
+    }, b);
+    return b;
+}
+
+Vec3f offset_ray_origin(const Vec3f& p, const Vec3f& p_error, const Vec3f& ng, const Vec3f& w) {
+    Vec3f n = dot(w, ng) < 0 ? -ng : ng;
+    // pbrt-v3's bound along the normal, plus the largest per-axis bound: an axis-aligned plane such
+    // as y = 0 has no error along its normal, yet the traversal's own rounding (of p0 - o in the
+    // other axes) would still find the surface again at t = 0 after a one-ulp step.
+    float d = dot(abs(ng), p_error) + max_component(p_error);
+    Vec3f po = p + n * d;
+    // Round away from the surface so the offset is never lost.
+    for (int i = 0; i < 3; ++i) {
+        if (n[i] > 0) po[i] = next_float_up(po[i]);
+        else if (n[i] < 0) po[i] = next_float_down(po[i]);
+    }
+    return po;
+}
+
+Ray spawn_ray(const SurfaceHit& hit, const Vec3f& w) {
+    Ray r;
+    r.o = offset_ray_origin(hit.p, hit.p_error, hit.ng, w);
+    r.d = w;
+    r.tmin = 0;
+    r.tmax = infinity;
+    return r;
+}
+
+Ray spawn_ray_to(const SurfaceHit& hit, const Vec3f& target) {
+    Ray r;
+    r.o = offset_ray_origin(hit.p, hit.p_error, hit.ng, target - hit.p);
+    r.d = target - r.o;
+    r.tmin = 0;
+    r.tmax = 1 - 1e-4f;  // target itself is on another surface; stop short of it
+    return r;
+}
+
+}  // namespace neumann

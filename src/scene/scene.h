@@ -1,0 +1,120 @@
+// The scene as integrators see it: all triangles merged into one indexed list behind one
+// accelerator, analytic spheres beside it, materials, lights and the camera.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+#include "accel/accel.h"
+#include "core/diagnostics.h"
+#include "film/image.h"
+#include "film/filter.h"
+#include "film/tonemap.h"
+#include "lights/light.h"
+#include "lights/light_sampler.h"
+#include "materials/bsdf.h"
+#include "samplers/sampler.h"
+#include "scene/camera.h"
+
+namespace neumann {
+
+/// An image texture sampled bilinearly with repeat wrapping; uv (0,0) is the bottom-left corner.
+struct Texture {
+    Image image;
+    std::string path;
+    Spectrum lookup(Vec2f uv) const;
+};
+
+/// A material: a BSDF prototype whose diffuse albedo may come from a texture.
+struct Material {
+    std::string name;
+    Bsdf bsdf;
+    int albedo_texture = -1;  // index into Scene::textures, or -1
+};
+
+struct Sphere {
+    Vec3f center;
+    float radius;
+    uint32_t material;
+    int32_t light = -1;  // index into Scene::lights when emissive
+};
+
+using ToneMap = ToneCurve;
+
+/// Render settings a scene file carries; command-line options override them.
+struct RenderSettings {
+    std::string integrator = "path";
+    int max_depth = 8;
+    int spp = 16;
+    uint64_t seed = 1;
+    SamplerKind sampler = SamplerKind::Sobol;
+    float exposure = 0;  // in stops
+    ToneMap tonemap = ToneMap::Filmic;
+    FilterKind filter = FilterKind::Box;
+    float ao_distance = 0;  // 0 = a tenth of the scene diagonal
+    bool rr = true;         // Russian roulette
+    int rr_depth = 3;       // first scattering event that may be terminated
+};
+
+/// Everything known about a ray's closest intersection.
+struct SurfaceHit {
+    float t = infinity;
+    Vec3f p;
+    Vec3f p_error;      // conservative bound of the floating-point error in p (per axis)
+    Vec3f ng;           // geometric normal: normalize((v1-v0) x (v2-v0)) / outward for spheres
+    Vec3f ns;           // shading normal, in the hemisphere of ng
+    Vec2f uv;
+    uint32_t material = 0;
+    int32_t light = -1;  // emitter index or -1
+    uint32_t prim = invalid_prim;  // triangle index, or triangle_count + sphere index
+    Frame shading;       // built from ns
+};
+
+class Scene {
+  public:
+    // Merged triangle geometry (world space).
+    std::vector<Vec3f> positions;
+    std::vector<Vec3f> normals;    // per vertex; zero vectors where a mesh had none
+    std::vector<Vec2f> uvs;        // per vertex; zeros where a mesh had none
+    std::vector<uint32_t> indices;
+    std::vector<uint32_t> tri_material;
+    std::vector<int32_t> tri_light;
+    std::vector<Sphere> spheres;
+
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Light> lights;
+    std::vector<int> infinite_lights;  // indices into lights
+    LightSampler light_sampler;
+
+    Camera camera;
+    RenderSettings settings;
+    std::string file;  // the scene file it came from
+    double accel_build_ms = 0;
+
+    size_t triangle_count() const { return indices.size() / 3; }
+    /// Builds the accelerator and the light sampler; call once after filling the arrays.
+    void finalize(AccelKind accel_kind);
+    const Accel* accel() const { return accel_.get(); }
+    Bounds3f bounds() const { return bounds_; }
+
+    /// Closest hit with t in [ray.tmin, ray.tmax]; fills hit on success.
+    bool intersect(const Ray& ray, SurfaceHit& hit) const;
+    bool occluded(const Ray& ray) const;
+
+    /// The BSDF at a hit, with textures applied.
+    Bsdf bsdf_at(const SurfaceHit& hit) const;
+
+  private:
+    std::unique_ptr<Accel> accel_;
+    Bounds3f bounds_;
+};
+
+/// Offsets p off the surface along ng (towards w) past its error bound, so that rays spawned there
+/// do not hit the surface they leave (pbrt-v3 3.9.5).
+Vec3f offset_ray_origin(const Vec3f& p, const Vec3f& p_error, const Vec3f& ng, const Vec3f& w);
+/// A ray leaving the hit in direction w.
+Ray spawn_ray(const SurfaceHit& hit, const Vec3f& w);
+/// A shadow ray from the hit to point target (stops just short of it).
+Ray spawn_ray_to(const SurfaceHit& hit, const Vec3f& target);
+
+}  // namespace neumann

@@ -1,0 +1,24 @@
+// The native JSON scene format (docs/SCENE_FORMAT.md): parse, validate with file:line:col and
+// JSON-path diagnostics, load referenced meshes and images, and assemble a Scene.
+#pragma once
+#include <memory>
+#include <string>
+#include "core/diagnostics.h"
+#include "scene/scene.h"
+
+namespace neumann {
+
+struct SceneLoadOptions {
+    AccelKind accel = AccelKind::Bvh;
+    bool build_accel = true;  // false: parse and validate only
+};
+
+/// Loads a scene file; relative paths resolve against its folder. nullptr when diag has errors.
+std::unique_ptr<Scene> load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options = {});
+
+/// Same from text in memory; base_dir resolves relative paths, name labels the messages.
+std::unique_ptr<Scene> load_scene_from_string(std::string_view text, const std::string& name,
+                                              const std::string& base_dir, Diagnostics& diag,
+                                              const SceneLoadOptions& options = {});
+
+}  // namespace neumann

@@ -1,0 +1,125 @@
+// The neumann command as a user runs it: exit codes, messages, outputs that are never lost,
+// statistics, time budgets and Ctrl-C.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/diagnostics.h"
+#include "film/io/image_io.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string exe = std::string(NEU_BINARY_DIR) + "/neumann";
+const std::string scenes = std::string(NEU_SOURCE_DIR) + "/scenes";
+
+struct CliRun { int code; std::string err; };
+
+CliRun run(const std::string& args) {
+    fs::path err = fs::temp_directory_path() / ("neumann_cli_" + std::to_string(::getpid()) + ".err");
+    int status = std::system((exe + " " + args + " 2> " + err.string() + " > /dev/null").c_str());
+    std::ifstream in(err);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    fs::remove(err);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+}
+
+fs::path scratch(const std::string& name) {
+    fs::path d = fs::temp_directory_path() / ("neumann_cli_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d / name;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+}  // namespace
+
+TEST(Cli, MissingSceneFileIsBadInput) {
+    CliRun r = run("render /nonexistent/scene.json -q");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("/nonexistent/scene.json"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BrokenSceneNamesFileAndLineAndKeepsExistingOutput) {
+    fs::path scene = scratch("broken.json"), out = scratch("keep.png");
+    std::ofstream(scene) << "{\n  \"camera\": {\"position\": [0, 0, 1], \"look_at\": [0, 0, 0]},\n  \"materials\": {\"m\": {\"type\": \"glas\"}}\n}\n";
+    std::ofstream(out) << "precious";
+    CliRun r = run("render " + scene.string() + " -o " + out.string() + " -q");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find(scene.string() + ":3:"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(out), "precious");
+}
+
+TEST(Cli, UnwritableOutputFailsBeforeRendering) {
+    CliRun r = run("render " + scenes + "/cornell-box.json -o /nonexistent/dir/out.png --spp 1 -q");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("/nonexistent/dir"), std::string::npos) << r.err;
+    EXPECT_EQ(run("render " + scenes + "/cornell-box.json -o out.tiff -q").code, 2);
+    EXPECT_EQ(run("render " + scenes + "/cornell-box.json --integrator nope -q").code, 2);
+    EXPECT_EQ(run("render " + scenes + "/cornell-box.json --resolution 12by5 -q").code, 2);
+    EXPECT_EQ(run("render " + scenes + "/cornell-box.json --bogus-flag").code, 2);
+}
+
+TEST(Cli, RendersEveryFormatAndWritesStats) {
+    for (const char* ext : {".png", ".exr", ".pfm", ".hdr"}) {
+        fs::path out = scratch(std::string("cbox") + ext), stats = scratch("stats.json");
+        CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --spp 2 --resolution 32x24 --stats " +
+                    stats.string() + " -q");
+        ASSERT_EQ(r.code, 0) << r.err;
+        neumann::Diagnostics diag;
+        auto img = neumann::read_image(out.string(), diag);
+        ASSERT_TRUE(img) << diag.to_string();
+        EXPECT_EQ(img->width, 32);
+        EXPECT_EQ(img->height, 24);
+        std::string s = slurp(stats);
+        for (const char* key : {"\"integrator\": \"path\"", "\"spp\": 2", "\"seconds\"", "\"threads\"", "\"rays\"",
+                                "\"samples_per_second\"", "\"resolution\": [32, 24]", "\"invalid_samples\": 0"})
+            EXPECT_NE(s.find(key), std::string::npos) << key << " missing in " << s;
+    }
+}
+
+TEST(Cli, TimeBudgetStopsAndWritesAValidImage) {
+    fs::path out = scratch("timed.pfm"), stats = scratch("timed.json");
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --time 1 --resolution 64x64 --stats " +
+                stats.string() + " -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::string s = slurp(stats);
+    double seconds = std::stod(s.substr(s.find("\"seconds\": ") + 11));
+    EXPECT_LT(seconds, 1.5);
+    EXPECT_EQ(s.find("\"spp\": 0"), std::string::npos) << s;
+}
+
+TEST(Cli, CtrlCWritesTheImageRenderedSoFar) {
+    fs::path out = scratch("interrupted.pfm");
+    fs::remove(out);
+    // timeout sends SIGINT after 2 s; the render would otherwise take minutes.
+    int status = std::system(("timeout -s INT 2 " + exe + " render " + scenes + "/cornell-box.json -o " + out.string() +
+                              " --spp 100000 --resolution 64x64 -q 2>/dev/null").c_str());
+    (void)status;
+    neumann::Diagnostics diag;
+    auto img = neumann::read_image(out.string(), diag);
+    ASSERT_TRUE(img) << "no valid image after Ctrl-C: " << diag.to_string();
+    double sum = 0;
+    for (const auto& p : img->pixels) sum += p.average();
+    EXPECT_GT(sum, 0);
+}
+
+TEST(Cli, InfoDescribesTheScene) {
+    fs::path out = scratch("info.txt");
+    int status = std::system((exe + " info " + scenes + "/cornell-box.json > " + out.string()).c_str());
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    std::string s = slurp(out);
+    EXPECT_NE(s.find("triangles    32"), std::string::npos) << s;
+    EXPECT_NE(s.find("area 2"), std::string::npos) << s;
+}

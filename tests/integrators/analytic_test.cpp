@@ -1,0 +1,169 @@
+// Analytic scenes with closed-form answers (TESTING.md section C): the white furnace, a closed
+// emitting box (depth-truncated Neumann series), a diffuse plane under a point light and under a
+// large rectangular emitter, and an emitter seen directly.
+#include "render_helpers.h"
+
+using namespace neumann;
+using namespace neumann::test;
+
+namespace {
+
+std::string furnace_scene(const std::string& material, int res = 32) {
+    return R"({
+      "camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 40, "resolution": [)" + std::to_string(res) + "," +
+           std::to_string(res) + R"(]},
+      "sampler": {"type": "independent"},
+      "materials": {"m": )" + material + R"(},
+      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}],
+      "lights": [{"type": "environment", "radiance": [1, 1, 1]}]
+    })";
+}
+
+// Pixel centres well inside (or well outside) the sphere's image for the furnace camera.
+bool on_sphere(int x, int y, int res) {
+    float half = std::tan(radians(20.0f));
+    float px = (2 * (float(x) + 0.5f) / float(res) - 1) * half, py = (1 - 2 * (float(y) + 0.5f) / float(res)) * half;
+    // Angular radius of a unit sphere seen from distance 4: sin = 1/4.
+    float r_img = std::tan(std::asin(0.25f));
+    return std::sqrt(px * px + py * py) < 0.8f * r_img;
+}
+bool off_sphere(int x, int y, int res) {
+    float half = std::tan(radians(20.0f));
+    float px = (2 * (float(x) + 0.5f) / float(res) - 1) * half, py = (1 - 2 * (float(y) + 0.5f) / float(res)) * half;
+    return std::sqrt(px * px + py * py) > 1.3f * std::tan(std::asin(0.25f));
+}
+
+}  // namespace
+
+TEST(Furnace, DiffuseSphereShowsItsAlbedo) {
+    for (float albedo : {0.5f, 0.8f}) {
+        auto scene = scene_from_json(furnace_scene(R"({"type": "diffuse", "albedo": )" + std::to_string(albedo) + "}"));
+        ASSERT_TRUE(scene);
+        Estimate on = region_estimate(*scene, "path", 8, 16, 8, [](int x, int y) { return on_sphere(x, y, 32); });
+        expect_agrees(on, albedo, 0.004, "diffuse sphere");
+        Estimate off = region_estimate(*scene, "path", 2, 16, 4, [](int x, int y) { return off_sphere(x, y, 32); });
+        EXPECT_NEAR(off.mean, 1.0, 1e-6) << "background must be exactly the environment";
+    }
+}
+
+TEST(Furnace, SmoothGlassAndMirrorAreLossless) {
+    // Albedo-1 objects in a uniform environment: every pixel is 1 (TESTING.md C3). Glass takes many
+    // internal bounces, so the depth is generous; Russian roulette keeps it unbiased.
+    for (const char* m : {R"({"type": "dielectric", "ior": 1.5})", R"({"type": "mirror"})"}) {
+        auto scene = scene_from_json(furnace_scene(m));
+        ASSERT_TRUE(scene);
+        Estimate on = region_estimate(*scene, "path", 8, 64, 6, [](int x, int y) { return on_sphere(x, y, 32); });
+        expect_agrees(on, 1.0, 0.004, m);
+    }
+}
+
+TEST(Furnace, RoughConductorMatchesItsDirectionalAlbedo) {
+    // F = 1 rough conductor: a convex sphere under a uniform environment shows exactly the BSDF's
+    // directional albedo at each pixel (single scattering loses energy at high roughness, so the
+    // expected value is the albedo computed here by independent quadrature of eval(), not 1).
+    const float alpha = 0.3f;
+    RoughConductor rc{.alpha = alpha, .eta = Spectrum(1.0f), .k = Spectrum(0.0f), .use_fresnel = false, .reflectance = Spectrum(1.0f)};
+    auto scene = scene_from_json(furnace_scene(R"({"type": "conductor", "roughness": 0.3, "reflectance": 1})", 33));
+    ASSERT_TRUE(scene);
+    // The centre pixel sees the sphere at normal incidence; average the albedo over a small disc.
+    auto centre = [](int x, int y) { return std::abs(x - 16) <= 1 && std::abs(y - 16) <= 1; };
+    Estimate e = region_estimate(*scene, "path", 256, 16, 16, centre);
+    // Quadrature of eval over the hemisphere for wo close to the normal (midpoint rule, fine grid).
+    auto albedo = [&](Vec3f wo) {
+        const int nt = 400, np = 200;
+        double sum = 0;
+        for (int i = 0; i < nt; ++i)
+            for (int j = 0; j < np; ++j) {
+                float ct = (float(i) + 0.5f) / nt, phi = two_pi * (float(j) + 0.5f) / np;
+                Vec3f wi = spherical_direction(std::sqrt(1 - ct * ct), ct, phi);
+                sum += double(rc.eval(wo, wi, Transport::Radiance).r);  // includes |cos theta_i|
+            }
+        return sum * (1.0 / nt) * (two_pi / np);
+    };
+    // The 3x3 centre pixels see wo within ~1.5 degrees of the normal; the albedo is flat there.
+    double expected = albedo(Vec3f(0, 0, 1));
+    EXPECT_LT(expected, 1.0);
+    expect_agrees(e, expected, 0.004, "rough conductor");
+}
+
+TEST(ClosedBox, NeumannSeriesTruncatedAtMaxDepth) {
+    // Inside a closed box whose walls emit Le and reflect rho everywhere, radiance is
+    // Le * sum_{k=0..n} rho^k for max depth n (TESTING.md C1); catches depth off-by-one and RR bias.
+    const float Le = 0.5f, rho = 0.6f;
+    std::string quads;
+    const float c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+    const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 5, 6, 2}};
+    for (int f = 0; f < 6; ++f) {
+        quads += std::string(f ? "," : "") + R"({"type": "quad", "material": "wall", "emission": )" + std::to_string(Le) +
+                 R"(, "two_sided": true, "vertices": [)";
+        for (int k = 0; k < 4; ++k) {
+            const float* p = c[faces[f][k]];
+            quads += (k ? "," : "") + std::string("[") + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "]";
+        }
+        quads += "]}";
+    }
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0.1, 0.2, 0.3], "look_at": [1, 0.5, -0.7], "fov": 90, "resolution": [16, 16]},
+      "sampler": {"type": "independent"},
+      "materials": {"wall": {"type": "diffuse", "albedo": )" + std::to_string(rho) + R"(}},
+      "shapes": [)" + quads + "]}");
+    ASSERT_TRUE(scene);
+    for (int n : {0, 1, 2, 5}) {
+        double expected = Le * (1 - std::pow(double(rho), n + 1)) / (1 - rho);
+        Estimate e = region_estimate(*scene, "path", 16, n, 8, [](int, int) { return true; });
+        expect_agrees(e, expected, 0.004, "closed box depth " + std::to_string(n));
+        // The neighbouring depths differ by Le rho^(n+1) >= 0.1 * expected: a test at this SE tells them apart.
+        EXPECT_GT(std::abs(e.mean - Le * (1 - std::pow(double(rho), n + 2)) / (1 - rho)), 6 * e.se) << "depth " << n;
+    }
+}
+
+TEST(DirectLighting, DiffusePlaneUnderPointLight) {
+    // L = rho / pi * I cos(theta) / d^2 at the floor point the camera looks at (narrow field of view).
+    const float rho = 0.5f, I = 10.0f, h = 2.0f, off = 1.5f;
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 1, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 0.5, "resolution": [8, 8]},
+      "sampler": {"type": "independent"},
+      "materials": {"floor": {"type": "diffuse", "albedo": 0.5}},
+      "shapes": [{"type": "quad", "material": "floor", "vertices": [[-5, 0, -5], [-5, 0, 5], [5, 0, 5], [5, 0, -5]]}],
+      "lights": [{"type": "point", "position": [1.5, 2, 0], "intensity": 10}]
+    })");
+    ASSERT_TRUE(scene);
+    const double d2 = double(h) * h + double(off) * off;
+    const double expected = rho / pi * I * (h / std::sqrt(d2)) / d2;
+    Estimate e = region_estimate(*scene, "path", 4, 1, 4, [](int, int) { return true; });
+    EXPECT_NEAR(e.mean, expected, 2e-3 * expected) << "point light is deterministic up to pixel jitter";
+}
+
+TEST(DirectLighting, DiffusePlaneUnderLargeSquareEmitter) {
+    // Irradiance below the centre of a square emitter of half-size a at height h (radiance L):
+    // E = 4 L * pi * F_corner(a, a, h), with the differential-area-to-parallel-rectangle form factor
+    // F = 1/(2 pi) [ x/sqrt(1+x^2) atan(y/sqrt(1+x^2)) + y/sqrt(1+y^2) atan(x/sqrt(1+y^2)) ], x = y = a/h.
+    const double a = 1.0, h = 1.0, L = 2.0, rho = 0.7;
+    double x = a / h, y = a / h;
+    double F = 1 / (2 * M_PI) * (x / std::sqrt(1 + x * x) * std::atan(y / std::sqrt(1 + x * x)) +
+                                 y / std::sqrt(1 + y * y) * std::atan(x / std::sqrt(1 + y * y)));
+    double E = 4 * L * M_PI * F;
+    double expected = rho / M_PI * E;
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 0.5, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 0.5, "resolution": [8, 8]},
+      "sampler": {"type": "independent"},
+      "materials": {"floor": {"type": "diffuse", "albedo": 0.7}, "black": {"type": "diffuse", "albedo": 0}},
+      "shapes": [
+        {"type": "quad", "material": "floor", "vertices": [[-20, 0, -20], [-20, 0, 20], [20, 0, 20], [20, 0, -20]]},
+        {"type": "quad", "material": "black", "emission": 2, "vertices": [[-1, 1, -1], [1, 1, -1], [1, 1, 1], [-1, 1, 1]]}
+      ]
+    })");
+    ASSERT_TRUE(scene);
+    Estimate e = region_estimate(*scene, "path", 64, 1, 8, [](int, int) { return true; });
+    expect_agrees(e, expected, 0.004, "square emitter");
+}
+
+TEST(DirectLighting, EmitterSeenDirectlyShowsItsRadianceOnItsFrontOnly) {
+    const std::string shapes = R"("shapes": [{"type": "quad", "emission": [3, 2, 1], "vertices": [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]}])";
+    auto front = scene_from_json(R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 10, "resolution": [8, 8]}, )" + shapes + "}");
+    auto back = scene_from_json(R"({"camera": {"position": [0, 0, -3], "look_at": [0, 0, 0], "fov": 10, "resolution": [8, 8]}, )" + shapes + "}");
+    ASSERT_TRUE(front && back);
+    Image f = render(*front, "path", 4, 1, 0).image, b = render(*back, "path", 4, 1, 0).image;
+    for (const Spectrum& v : f.pixels) { EXPECT_FLOAT_EQ(v.r, 3); EXPECT_FLOAT_EQ(v.g, 2); EXPECT_FLOAT_EQ(v.b, 1); }
+    for (const Spectrum& v : b.pixels) EXPECT_TRUE(v.is_black());
+}

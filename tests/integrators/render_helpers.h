@@ -1,0 +1,79 @@
+// Helpers for integrator tests: load a scene from JSON text, render K independent seeds, and
+// summarise regions with a mean and a standard error estimated from the spread between runs.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/parallel.h"
+#include "integrators/integrator.h"
+#include "scene/scene_loader.h"
+
+namespace neumann::test {
+
+inline std::unique_ptr<Scene> scene_from_json(const std::string& text) {
+    Diagnostics diag;
+    auto scene = load_scene_from_string(text, "test.json", NEU_SOURCE_DIR, diag);
+    EXPECT_TRUE(scene != nullptr) << diag.to_string();
+    return scene;
+}
+
+inline RenderResult render(const Scene& scene, const std::string& integrator, int spp, uint64_t seed, int max_depth) {
+    auto integ = make_integrator(integrator);
+    EXPECT_TRUE(integ != nullptr) << integrator;
+    RenderOptions opt;
+    opt.spp = spp;
+    opt.seed = seed;
+    opt.max_depth = max_depth;
+    return integ->render(scene, opt);
+}
+
+struct Estimate {
+    double mean = 0;
+    double se = 0;  // standard error of mean, from the spread of K independent runs
+    int runs = 0;
+};
+
+/// Mean of channel c over the pixels where mask(x, y) holds, in K runs with seeds 1..K;
+/// the standard error comes from the between-run variance (valid for any estimator).
+inline Estimate region_estimate(const Scene& scene, const std::string& integrator, int spp, int max_depth, int runs,
+                                const std::function<bool(int, int)>& mask, int channel = -1,
+                                uint64_t seed_base = 1000) {
+    std::vector<double> means;
+    for (int k = 0; k < runs; ++k) {
+        RenderResult r = render(scene, integrator, spp, seed_base + uint64_t(k), max_depth);
+        EXPECT_EQ(r.invalid_samples, 0u);
+        double sum = 0;
+        size_t n = 0;
+        for (int y = 0; y < r.image.height; ++y)
+            for (int x = 0; x < r.image.width; ++x) {
+                if (!mask(x, y)) continue;
+                const Spectrum& v = r.image.at(x, y);
+                sum += channel < 0 ? double(v.average()) : double(v[channel]);
+                ++n;
+            }
+        EXPECT_GT(n, 0u);
+        means.push_back(sum / double(std::max<size_t>(n, 1)));
+    }
+    Estimate e;
+    e.runs = runs;
+    for (double m : means) e.mean += m;
+    e.mean /= runs;
+    double var = 0;
+    for (double m : means) var += (m - e.mean) * (m - e.mean);
+    var /= std::max(1, runs - 1);
+    e.se = std::sqrt(var / runs);
+    return e;
+}
+
+/// |mean - expected| <= 3 SE, and SE small enough (relative) that a real error cannot hide in noise.
+inline void expect_agrees(const Estimate& e, double expected, double max_relative_se, const std::string& what) {
+    EXPECT_LE(std::abs(e.mean - expected), 3 * e.se + 1e-6 * std::abs(expected))
+        << what << ": mean " << e.mean << " expected " << expected << " se " << e.se;
+    EXPECT_LE(e.se, max_relative_se * std::abs(expected)) << what << ": too noisy to be a test (se " << e.se << ")";
+}
+
+}  // namespace neumann::test

@@ -1,0 +1,65 @@
+// Every bundled scene loads; the ones built on ../shared/scenes skip when it is absent.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "scene/scene_loader.h"
+
+using namespace neumann;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::unique_ptr<Scene> load_bundled(const std::string& name) {
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    auto s = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/" + name, diag, opt);
+    EXPECT_TRUE(s) << diag.to_string();
+    return s;
+}
+
+bool shared_scenes_present() {
+    return fs::exists(fs::path(NEU_SOURCE_DIR) / ".." / "shared" / "scenes" / "cornell-box" / "CornellBox-Original.obj");
+}
+
+}  // namespace
+
+TEST(BundledScenes, OwnScenesLoad) {
+    for (const char* name : {"cornell-box.json", "cornell-spheres.json", "cornell-empty.json", "furnace.json", "teapot.json"}) {
+        auto s = load_bundled(name);
+        ASSERT_TRUE(s) << name;
+        EXPECT_GT(s->lights.size(), 0u) << name;
+    }
+    auto teapot = load_bundled("teapot.json");
+    EXPECT_EQ(teapot->triangle_count(), 32u * 10 * 10 * 2 + 2 + 2);
+}
+
+TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {
+    if (!shared_scenes_present()) GTEST_SKIP() << "../shared/scenes not found; skipping";
+    auto s = load_bundled("cornell-obj.json");
+    ASSERT_TRUE(s);
+    EXPECT_EQ(s->triangle_count(), 36u);
+    // The light material (Ke 17 12 4) makes its two triangles emitters of total area 0.1786.
+    float area = 0;
+    for (const Light& l : s->lights) {
+        ASSERT_TRUE(std::holds_alternative<TriangleLight>(l));
+        const auto& t = std::get<TriangleLight>(l);
+        area += t.area;
+        EXPECT_EQ(t.radiance, Spectrum(17, 12, 4));
+    }
+    EXPECT_NEAR(area, 0.1786f, 1e-3f);
+    bool has_red = false;
+    for (const Material& m : s->materials)
+        if (m.name == "rightWall" || m.name == "leftWall") has_red = true;
+    EXPECT_TRUE(has_red);
+}
+
+TEST(BundledScenes, SharedMeshScenesLoad) {
+    if (!shared_scenes_present()) GTEST_SKIP() << "../shared/scenes not found; skipping";
+    for (const char* name : {"bunny.json", "sponza.json"}) {
+        auto s = load_bundled(name);
+        ASSERT_TRUE(s) << name;
+        EXPECT_GT(s->triangle_count(), 60000u) << name;
+    }
+}

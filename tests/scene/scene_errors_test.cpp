@@ -1,0 +1,154 @@
+// Every class of scene-file error gives one message with file:line:col, the JSON path and what
+// was expected (TESTING.md E1), and no scene.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "scene/scene_loader.h"
+
+using namespace neumann;
+
+namespace {
+
+const char* camera = R"("camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "resolution": [8, 8]})";
+
+// Loads text and returns all messages (the scene must fail to load).
+std::string errors_of(const std::string& text, const std::string& base_dir = "") {
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto scene = load_scene_from_string(text, "s.json", base_dir, diag, opt);
+    EXPECT_EQ(scene, nullptr) << "should not load:\n" << text;
+    EXPECT_TRUE(diag.has_errors());
+    return diag.to_string();
+}
+
+std::string with_camera(const std::string& rest) { return "{\n" + std::string(camera) + ",\n" + rest + "\n}"; }
+
+}  // namespace
+
+TEST(SceneErrors, SyntaxErrorNamesLineAndColumn) {
+    EXPECT_EQ(errors_of("{\n  \"camera\": {\"fov\": 40,}\n}"),
+              "s.json:2:23: error: trailing comma before '}' (JSON does not allow it)\n");
+}
+
+TEST(SceneErrors, UnknownKeySuggestsTheClosestOne) {
+    std::string e = errors_of(with_camera(R"("materials": {"m": {"type": "conductor", "roughnes": 0.2}})"));
+    EXPECT_EQ(e, "s.json:3:42: error: unknown key 'roughnes' for a conductor material; did you mean 'roughness'? (at materials.m.roughnes)\n");
+}
+
+TEST(SceneErrors, UnknownTopLevelKey) {
+    EXPECT_EQ(errors_of(with_camera(R"("shape": [])")),
+              "s.json:3:1: error: unknown key 'shape' for the scene; did you mean 'shapes'? (at shape)\n");
+}
+
+TEST(SceneErrors, WrongType) {
+    EXPECT_EQ(errors_of(with_camera(R"("sampler": {"spp": "many"})")),
+              "s.json:3:20: error: expected a number, not string (at sampler.spp)\n");
+}
+
+TEST(SceneErrors, WrongArrayLength) {
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "sphere", "center": [0, 0], "material": {"type": "diffuse"}}])")),
+              "s.json:3:41: error: expected an array of 3 numbers, got 2 elements (at shapes[0].center)\n");
+}
+
+TEST(SceneErrors, UnknownMaterialNameListsTheDefinedOnes) {
+    std::string e = errors_of(with_camera(R"("materials": {"glass": {"type": "dielectric"}, "white": {"type": "diffuse"}},
+"shapes": [{"type": "sphere", "radius": 1, "material": "glas"}])"));
+    EXPECT_EQ(e, "s.json:4:56: error: material 'glas' is not defined; did you mean 'glass'? (defined: glass, white) (at shapes[0].material)\n");
+}
+
+TEST(SceneErrors, UnknownMaterialType) {
+    EXPECT_EQ(errors_of(with_camera(R"("materials": {"m": {"type": "difuse"}})")),
+              "s.json:3:29: error: unknown material type 'difuse'; did you mean 'diffuse'? (at materials.m.type)\n");
+}
+
+TEST(SceneErrors, NegativeAndOutOfRangeValues) {
+    EXPECT_EQ(errors_of(with_camera(R"("materials": {"m": {"type": "diffuse", "albedo": [0.5, -0.1, 0.5]}})")),
+              "s.json:3:50: error: 'albedo' must not be negative (at materials.m.albedo)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "sphere", "radius": -2}])")),
+              "s.json:3:41: error: 'radius' must be > 0, got -2 (at shapes[0].radius)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("materials": {"m": {"type": "dielectric", "roughness": 3}})")),
+              "s.json:3:56: error: 'roughness' must be in [0, 1], got 3 (at materials.m.roughness)\n");
+}
+
+TEST(SceneErrors, NaNIsNotValidJson) {
+    std::string e = errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, NaN, 0], "intensity": 1}])"));
+    EXPECT_NE(e.find("s.json:3:46: error:"), std::string::npos) << e;
+}
+
+TEST(SceneErrors, MissingMeshFileShowsTheResolvedPath) {
+    std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj"}])"), "/tmp/scenes");
+    EXPECT_EQ(e, "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n");
+}
+
+TEST(SceneErrors, MissingCamera) {
+    EXPECT_EQ(errors_of("{\"shapes\": []}"), "s.json:1:1: error: missing required key 'camera'\n");
+}
+
+TEST(SceneErrors, UnknownShapeAndLightTypes) {
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "cube"}])")),
+              "s.json:3:21: error: unknown shape type 'cube' (expected one of: mesh, sphere, quad, rectangle, disk, teapot) (at shapes[0].type)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "pointt", "position": [0,0,0], "intensity": 1}])")),
+              "s.json:3:21: error: unknown light type 'pointt'; did you mean 'point'? (at lights[0].type)\n");
+}
+
+TEST(SceneErrors, BrokenMeshNamesTheMeshFileAndLine) {
+    auto dir = std::filesystem::temp_directory_path() / "neumann_scene_errors";
+    std::filesystem::create_directories(dir);
+    {
+        std::ofstream(dir / "bad.obj") << "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n";
+    }
+    std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "bad.obj"}])"), dir.string());
+    EXPECT_NE(e.find((dir / "bad.obj").string() + ":3:"), std::string::npos) << e;
+    EXPECT_NE(e.find("non-finite"), std::string::npos) << e;
+}
+
+TEST(SceneErrors, SeveralMistakesAreAllReported) {
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto s = load_scene_from_string(with_camera(R"("sampler": {"spp": 0, "type": "halton"}, "film": {"tonemap": "aces2"})"),
+                                    "s.json", "", diag, opt);
+    EXPECT_EQ(s, nullptr);
+    EXPECT_EQ(diag.error_count(), 3) << diag.to_string();
+}
+
+TEST(SceneLoading, TheIssueExampleLoads) {
+    // Everything the format promises, minus the external mesh and HDR files.
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    auto s = load_scene_from_string(R"({
+      "camera": {"type": "perspective", "position": [278, 273, -800], "look_at": [278, 273, 0], "up": [0, 1, 0], "fov": 39.3, "resolution": [64, 64]},
+      "integrator": {"type": "path", "max_depth": 8},
+      "sampler": {"type": "sobol", "spp": 64, "seed": 1},
+      "film": {"filter": "box", "tonemap": "filmic", "exposure": 0},
+      "materials": {
+        "white": {"type": "diffuse", "albedo": [0.73, 0.73, 0.73]},
+        "glass": {"type": "dielectric", "ior": 1.5},
+        "mirror": {"type": "mirror"},
+        "gold": {"type": "conductor", "roughness": 0.2, "eta": [0.143, 0.374, 1.442], "k": [3.983, 2.385, 1.603]},
+        "shiny": {"type": "phong", "diffuse": [0.1, 0.1, 0.1], "specular": [0.7, 0.7, 0.7], "exponent": 90},
+        "rough_glass": {"type": "dielectric", "ior": 1.5, "roughness": 0.1},
+        "plastic": {"type": "plastic", "albedo": [0.2, 0.4, 0.8], "roughness": 0.05, "ior": 1.5}
+      },
+      "shapes": [
+        {"type": "sphere", "center": [400, 100, 300], "radius": 100, "material": "glass"},
+        {"type": "quad", "vertices": [[343, 548.7, 227], [343, 548.7, 332], [213, 548.7, 332], [213, 548.7, 227]], "material": "white", "emission": [17, 12, 4]},
+        {"type": "rectangle", "material": "gold", "transform": {"scale": 50, "translate": [100, 0, 100]}},
+        {"type": "disk", "material": "shiny", "transform": {"scale": [20, 20, 1], "rotate": {"axis": [1, 0, 0], "angle": -90}}}
+      ],
+      "lights": [
+        {"type": "point", "position": [278, 500, 200], "intensity": [1000, 1000, 1000]},
+        {"type": "spot", "position": [278, 500, 200], "direction": [0, -1, 0], "angle": 30, "intensity": [1000, 1000, 1000]},
+        {"type": "directional", "direction": [0, -1, 0.2], "irradiance": [2, 2, 2]},
+        {"type": "environment", "radiance": [0.1, 0.1, 0.1]}
+      ]
+    })", "example.json", "", diag, opt);
+    ASSERT_TRUE(s) << diag.to_string();
+    EXPECT_EQ(s->lights.size(), 2u + 4u);  // the emitting quad's two triangles and four lights
+    EXPECT_EQ(s->spheres.size(), 1u);
+    EXPECT_EQ(s->materials.size(), 8u);  // the default plus seven
+    EXPECT_EQ(s->camera.width(), 64);
+}

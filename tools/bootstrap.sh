@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# One-command set-up on a fresh Debian machine: installs what is missing, builds, then either
+# renders the bundled default scene (`render`) or runs every test (`test`).
+#   tools/bootstrap.sh render   -> out/cornell-box.png
+#   tools/bootstrap.sh test     -> the whole ctest suite
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+mode="${1:-render}"
+build_dir="${NEU_BUILD_DIR:-build}"
+jobs="${NEU_JOBS:-$(nproc)}"
+
+packages=(build-essential cmake ninja-build pkg-config libtbb-dev libopenexr-dev libstb-dev
+          nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "== installing: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+echo "== configuring and building ($build_dir, $jobs jobs)"
+cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build_dir" -j "$jobs"
+
+case "$mode" in
+  render)
+    mkdir -p out
+    "$build_dir/neumann" render scenes/cornell-box.json -o out/cornell-box.png
+    echo "== the image is at $(pwd)/out/cornell-box.png"
+    ;;
+  test)
+    echo "== running the test suite"
+    ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+    ;;
+  *)
+    echo "usage: tools/bootstrap.sh render|test" >&2
+    exit 2
+    ;;
+esac
