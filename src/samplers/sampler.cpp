@@ -33,11 +33,11 @@ constexpr int first_free_dimension = 2;
 inline float to_unit_float(uint32_t bits) { return std::min(one_minus_epsilon, float(bits >> 8) * 0x1p-24f); }
 
 inline uint32_t reverse_bits(uint32_t v) {
-    v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
-    v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
+    // Byte swap, then reverse the bits inside each byte: three mask steps instead of five.
+    v = __builtin_bswap32(v);
     v = ((v >> 4) & 0x0f0f0f0fu) | ((v & 0x0f0f0f0fu) << 4);
-    v = ((v >> 8) & 0x00ff00ffu) | ((v & 0x00ff00ffu) << 8);
-    return (v >> 16) | (v << 16);
+    v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
+    return ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
 }
 
 // A hash in which every output bit depends only on the same and less significant input bits
@@ -56,12 +56,26 @@ inline uint32_t owen_scramble(uint32_t v, uint32_t seed) { return reverse_bits(l
 
 // First two dimensions of the Sobol sequence: van der Corput (the identity generator matrix, read
 // in bit-reversed order) and the Pascal matrix mod 2, whose columns follow v_{j+1} = v_j ^ (v_j >> 1).
-inline uint32_t sobol_dim0(uint32_t i) { return reverse_bits(i); }
 inline uint32_t sobol_dim1(uint32_t i) {
     uint32_t v = 1u << 31, x = 0;
     for (; i; i >>= 1, v ^= v >> 1)
         if (i & 1) x ^= v;
     return x;
+}
+
+// The second dimension, bit-reversed, by four byte-wise table lookups: the generator matrix is
+// linear over GF(2), so the XOR of the columns selected by each byte of i can be tabulated.
+struct SobolDim1Tables {
+    uint32_t t[4][256];
+    SobolDim1Tables() {
+        for (int b = 0; b < 4; ++b)
+            for (uint32_t v = 0; v < 256; ++v) t[b][v] = reverse_bits(sobol_dim1(v << (8 * b)));
+    }
+};
+const SobolDim1Tables sobol_dim1_tables;
+inline uint32_t sobol_dim1_reversed(uint32_t i) {
+    const auto& t = sobol_dim1_tables.t;
+    return t[0][i & 0xff] ^ t[1][(i >> 8) & 0xff] ^ t[2][(i >> 16) & 0xff] ^ t[3][i >> 24];
 }
 
 inline uint32_t hash32(uint64_t a, uint64_t b, uint64_t c) { return uint32_t(hash_combine(hash_combine(a, b), c) >> 16); }
@@ -115,10 +129,15 @@ void Sampler::start_pixel_sample(int x, int y, int sample_index) {
     py_ = y;
     index_ = sample_index;
     dimension_ = first_free_dimension;
-    rng_ = Pcg32::stream(seed_, pixel_key(), uint64_t(uint32_t(sample_index)));
+    pixel_hash_ = hash_combine(seed_, pixel_key());
+    if (kind_ == SamplerKind::Independent) rng_ = Pcg32::stream(seed_, pixel_key(), uint64_t(uint32_t(sample_index)));
 }
 
 uint64_t Sampler::pixel_key() const { return (uint64_t(uint32_t(py_)) << 32) | uint32_t(px_); }
+
+uint32_t Sampler::dimension_key(int dim, uint64_t kind) const {
+    return uint32_t(mix_bits(pixel_hash_ ^ ((uint64_t(uint32_t(dim)) | (kind << 40)) * 0x9e3779b97f4a7c15ull)) >> 16);
+}
 
 float Sampler::get_1d() {
     const int dim = dimension_++;
@@ -178,17 +197,19 @@ Vec2f Sampler::stratified_2d(int dim) const {
     return {std::min(one_minus_epsilon, (float(sx) + jx) / float(nx)), std::min(one_minus_epsilon, (float(sy) + jy) / float(ny))};
 }
 
+// Owen-scrambled samples written so that each value is bit-reversed only once:
+// owen_scramble(reverse(i), k) == reverse(lk_hash(i, k)).
 float Sampler::sobol_1d(int dim) const {
-    const uint32_t key = hash32(seed_, pixel_key(), uint64_t(dim) | (1ull << 40));
+    const uint32_t key = dimension_key(dim, 1);
     const uint32_t i = owen_scramble(uint32_t(index_), key);  // shuffled index
-    return to_unit_float(owen_scramble(sobol_dim0(i), lk_hash(key, 0x9e3779b9u)));
+    return to_unit_float(reverse_bits(lk_hash(i, lk_hash(key, 0x9e3779b9u))));
 }
 
 Vec2f Sampler::sobol_2d(int dim) const {
-    const uint32_t key = hash32(seed_, pixel_key(), uint64_t(dim) | (2ull << 40));
+    const uint32_t key = dimension_key(dim, 2);
     const uint32_t i = owen_scramble(uint32_t(index_), key);
     const uint32_t kx = lk_hash(key, 0x9e3779b9u), ky = lk_hash(key, 0x7f4a7c15u);
-    return {to_unit_float(owen_scramble(sobol_dim0(i), kx)), to_unit_float(owen_scramble(sobol_dim1(i), ky))};
+    return {to_unit_float(reverse_bits(lk_hash(i, kx))), to_unit_float(reverse_bits(lk_hash(sobol_dim1_reversed(i), ky)))};
 }
 
 }  // namespace neumann

@@ -27,6 +27,7 @@ class Sampler {
 
   private:
     uint64_t pixel_key() const;
+    uint32_t dimension_key(int dim, uint64_t kind) const;
     float stratified_1d(int dim) const;
     Vec2f stratified_2d(int dim) const;
     float sobol_1d(int dim) const;
@@ -35,6 +36,7 @@ class Sampler {
     SamplerKind kind_;
     int spp_;
     uint64_t seed_;
+    uint64_t pixel_hash_ = 0;  // hash of (seed, pixel), computed once per pixel sample
     int px_ = 0, py_ = 0, index_ = 0, dimension_ = 0;
     Pcg32 rng_;
 };

@@ -244,6 +244,21 @@ struct MaterialTable {
     std::vector<std::string> names;
 };
 
+/// Area-weighted vertex normals for meshes that come without any (scanned PLY/OBJ models).
+void compute_smooth_normals(TriangleMesh& mesh) {
+    mesh.normals.assign(mesh.positions.size(), Vec3f(0.0f));
+    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        const uint32_t a = mesh.indices[t], b = mesh.indices[t + 1], c = mesh.indices[t + 2];
+        const Vec3f n = cross(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
+        if (!is_finite(n)) continue;
+        for (uint32_t v : {a, b, c}) mesh.normals[v] += n;
+    }
+    for (Vec3f& n : mesh.normals) {
+        float l = length(n);
+        n = l > 0 ? n / l : Vec3f(0.0f);
+    }
+}
+
 class SceneBuilder {
   public:
     SceneBuilder(Reader& r, Scene& scene) : r_(r), scene_(scene) {}
@@ -571,6 +586,7 @@ class SceneBuilder {
             r_.error(at, fpath, "mesh file '" + resolved + "' does not exist");
             return;
         }
+        const bool smooth = r_.get_bool(s, "smooth_normals", path, false);
         int errors_before = r_.diag().error_count();
         if (ext == ".obj") {
             auto obj = load_obj(resolved, r_.diag());
@@ -578,6 +594,7 @@ class SceneBuilder {
                 r_.error(at, fpath, "cannot load mesh '" + resolved + "'");
                 return;
             }
+            if (smooth && obj->mesh.normals.empty()) compute_smooth_normals(obj->mesh);
             if (mat || obj->mesh.face_material.empty()) {
                 add_triangles(obj->mesh, xf, mat.value_or(default_material_), emission);
                 return;
@@ -610,6 +627,7 @@ class SceneBuilder {
                 r_.error(at, fpath, "cannot load mesh '" + resolved + "'");
                 return;
             }
+            if (smooth && mesh->normals.empty()) compute_smooth_normals(*mesh);
             add_triangles(*mesh, xf, mat.value_or(default_material_), emission);
         } else {
             r_.error(at, fpath, "unsupported mesh format '" + ext + "' (expected .obj or .ply)");
@@ -656,7 +674,7 @@ class SceneBuilder {
             std::vector<std::string> keys = {"type", "material", "emission", "two_sided", "transform"};
             if (*type == "mesh") {
                 read_mesh(s, p, xf, mat, emission);
-                keys.push_back("file");
+                keys.insert(keys.end(), {"file", "smooth_normals"});
             } else if (*type == "sphere") {
                 Vec3f c = r_.get_vec3(s, "center", p, false).value_or(Vec3f(0.0f));
                 float radius = r_.get_float(s, "radius", p, 1, 0, infinity, true);

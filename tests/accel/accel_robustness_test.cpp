@@ -164,7 +164,9 @@ TEST_P(Robustness, GarbageTrianglesAreSkipped) {
     std::vector<Ray> rays = random_rays(random_soup(500, 30), 200, 31);
     rays.push_back({{0.5f, 0.55f, 2}, {0, 0, -1}});  // straight at the stacked copies
     const Agreement g = compare(*oracle, *a, rays);
-    if (GetParam().kind != AccelKind::Embree) EXPECT_EQ(g.mismatches, 0u) << g.first_failure;
+    if (GetParam().kind != AccelKind::Embree) {
+        EXPECT_EQ(g.mismatches, 0u) << g.first_failure;
+    }
     Hit h;
     ASSERT_TRUE(a->intersect(rays.back(), h));
     EXPECT_NEAR(h.t, 1.5f, 1e-5f);
