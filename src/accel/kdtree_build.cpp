@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
-#include <cstdlib>
 #include "accel/clip.h"
 #include "accel/cpu_features.h"
 #include "accel/kdtree.h"
@@ -17,11 +16,12 @@ namespace neumann::detail {
 namespace {
 
 // Cost model in units of one inner-node step. A leaf is tested a block of eight triangles at a
-// time, so its cost is k_block_cost per started block; 2.5 steps per 8-wide AVX2 block test was the
-// best of 1.5..4 on the bunny, dragon and Sponza diffuse and shadow rays (docs/accel.md).
+// time, so its cost is k_block_cost per started block. A kD step is a dependent load and a
+// data-dependent branch, the block test eight lanes of straight-line AVX2, so a block costs less
+// than a step: 0.5 was the best of 0.5..6 on the bunny, dragon and Sponza rays (docs/accel.md).
 constexpr float k_traversal_cost = 1.0f;
-static float k_block_cost = getenv("KD_CB") ? atof(getenv("KD_CB")) : 2.5f; // TUNING
-static float k_empty_bonus = getenv("KD_EB") ? atof(getenv("KD_EB")) : 0.8f; // TUNING     // lambda of eq. 4: cutting off empty space is cheaper
+constexpr float k_block_cost = 0.5f;
+constexpr float k_empty_bonus = 0.8f;      // lambda of eq. 4: cutting off empty space is cheaper
 constexpr size_t k_parallel_build = 8192;  // subtrees at least this large are built as tasks
 constexpr size_t k_parallel_axes = 32768;  // nodes at least this large sweep/filter the 3 axes as tasks
 
@@ -263,7 +263,7 @@ class KdAccel final : public Accel {
                 std::sort(events[a].begin(), events[a].end(), ordered);
             });
             // Depth limit of pbrt-v3 (8 + 1.3 log2 N), capped by the traversal stack.
-            const int max_depth = std::min(k_kd_stack - 8, int(std::lround((getenv("KD_D0") ? atof(getenv("KD_D0")) : 8) + (getenv("KD_D1") ? atof(getenv("KD_D1")) : 1.3) * std::log2(double(refs.size()))))); // TUNING
+            const int max_depth = std::min(k_kd_stack - 8, int(std::lround(8 + 1.3 * std::log2(double(refs.size())))));
             const KdBuilder builder(in, max_depth);
             int depth = 0;
             auto tree = builder.build(std::move(refs), std::move(events), root, 0, depth);

@@ -11,7 +11,6 @@ namespace neumann::detail {
 // Cell intervals are widened by a few ulps so rounding of the plane distances never skips a cell
 // the triangle test would still hit; both children are visited in the uncertain band.
 inline constexpr float k_kd_widen = 0x1p-20f;
-inline thread_local unsigned long long g_kd_inner = 0, g_kd_leaf = 0, g_kd_blocks = 0, g_kd_rays = 0; // COUNT
 
 /// test_blocks(first, count, best, hit): tests blocks [first, first + count) for t in
 /// [ray.tmin, best], narrowing best and filling hit on a closer hit (closest hit), or returning at

@@ -201,6 +201,7 @@ int run_info(const InfoArgs& args) {
     std::printf("scene        %s\n", args.scene.c_str());
     std::printf("camera       %dx%d, fov %.2f deg%s\n", sc.camera.width(), sc.camera.height(), double(sc.camera.desc().fov_deg),
                 sc.camera.is_pinhole() ? "" : ", thin lens");
+    std::printf("shapes       %zu\n", sc.shape_count);
     std::printf("triangles    %zu\n", sc.triangle_count());
     std::printf("spheres      %zu\n", sc.spheres.size());
     std::printf("materials    %zu\n", sc.materials.size() - 1);

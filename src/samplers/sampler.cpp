@@ -135,8 +135,8 @@ void Sampler::start_pixel_sample(int x, int y, int sample_index) {
 
 uint64_t Sampler::pixel_key() const { return (uint64_t(uint32_t(py_)) << 32) | uint32_t(px_); }
 
-uint32_t Sampler::dimension_key(int dim, uint64_t kind) const {
-    return uint32_t(mix_bits(pixel_hash_ ^ ((uint64_t(uint32_t(dim)) | (kind << 40)) * 0x9e3779b97f4a7c15ull)) >> 16);
+uint64_t Sampler::dimension_keys(int dim, uint64_t kind) const {
+    return mix_bits(pixel_hash_ ^ ((uint64_t(uint32_t(dim)) | (kind << 40)) * 0x9e3779b97f4a7c15ull));
 }
 
 float Sampler::get_1d() {
@@ -200,15 +200,16 @@ Vec2f Sampler::stratified_2d(int dim) const {
 // Owen-scrambled samples written so that each value is bit-reversed only once:
 // owen_scramble(reverse(i), k) == reverse(lk_hash(i, k)).
 float Sampler::sobol_1d(int dim) const {
-    const uint32_t key = dimension_key(dim, 1);
-    const uint32_t i = owen_scramble(uint32_t(index_), key);  // shuffled index
-    return to_unit_float(reverse_bits(lk_hash(i, lk_hash(key, 0x9e3779b9u))));
+    const uint64_t keys = dimension_keys(dim, 1);
+    const uint32_t i = owen_scramble(uint32_t(index_), uint32_t(keys));  // shuffled index
+    return to_unit_float(reverse_bits(lk_hash(i, uint32_t(keys >> 32))));
 }
 
 Vec2f Sampler::sobol_2d(int dim) const {
-    const uint32_t key = dimension_key(dim, 2);
-    const uint32_t i = owen_scramble(uint32_t(index_), key);
-    const uint32_t kx = lk_hash(key, 0x9e3779b9u), ky = lk_hash(key, 0x7f4a7c15u);
+    const uint64_t keys = dimension_keys(dim, 2);
+    const uint32_t i = owen_scramble(uint32_t(index_), uint32_t(keys));
+    // Three 32-bit keys from one 64-bit hash: the index shuffle's, and the two scrambles'.
+    const uint32_t kx = uint32_t(keys >> 32), ky = kx * 0x9e3779b9u + uint32_t(keys);
     return {to_unit_float(reverse_bits(lk_hash(i, kx))), to_unit_float(reverse_bits(lk_hash(sobol_dim1_reversed(i), ky)))};
 }
 

@@ -27,7 +27,7 @@ class Sampler {
 
   private:
     uint64_t pixel_key() const;
-    uint32_t dimension_key(int dim, uint64_t kind) const;
+    uint64_t dimension_keys(int dim, uint64_t kind) const;  // 64 well-mixed bits per (pixel, dimension)
     float stratified_1d(int dim) const;
     Vec2f stratified_2d(int dim) const;
     float sobol_1d(int dim) const;

@@ -89,6 +89,7 @@ class Scene {
     Camera camera;
     RenderSettings settings;
     std::string file;  // the scene file it came from
+    size_t shape_count = 0;  // shapes as the scene file lists them (a mesh counts once)
     double accel_build_ms = 0;
 
     size_t triangle_count() const { return indices.size() / 3; }

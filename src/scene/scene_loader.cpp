@@ -734,6 +734,7 @@ class SceneBuilder {
                 continue;
             }
             r_.check_keys(s, p, "a " + *type + " shape", keys);
+            ++scene_.shape_count;
         }
     }
 
