@@ -15,6 +15,7 @@
 #include "math/frame.h"
 #include "math/rng.h"
 #include "math/warps.h"
+#include "scene/loaders/json.h"
 #include "scene/loaders/mesh_loader.h"
 
 using namespace neumann;
@@ -270,15 +271,6 @@ struct AccelReport {
     size_t mismatches = 0;
 };
 
-std::string json_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\') { o += '\\'; o += c; }
-        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-        else o += c;
-    }
-    return o;
-}
 
 }  // namespace
 
@@ -372,7 +364,7 @@ int main(int argc, char** argv) {
         return -1;
     }();
     if (opt.json) {
-        std::printf("{\"mesh\":\"%s\",\"triangles\":%zu,\"threads\":%d,\"accels\":[", json_escape(mesh_name).c_str(), tris, thread_count());
+        std::printf("{\"mesh\":\"%s\",\"triangles\":%zu,\"threads\":%d,\"accels\":[", json::escape(mesh_name).c_str(), tris, thread_count());
         for (size_t k = 0; k < reports.size(); ++k) {
             const AccelReport& r = reports[k];
             std::printf("%s{\"name\":\"%s\",\"build_ms\":%.3f,\"bytes\":%zu,\"bytes_per_triangle\":%.2f,\"nodes\":%zu,"

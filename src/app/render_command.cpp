@@ -8,11 +8,14 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "app/progress_bar.h"
 #include "core/parallel.h"
 #include "film/io/image_io.h"
 #include "film/tonemap.h"
 #include "integrators/integrator.h"
+#include "scene/loaders/json.h"
 #include "scene/scene_loader.h"
 
 namespace neumann {
@@ -68,15 +71,6 @@ bool write_text_atomically(const std::string& path, const std::string& text, std
     return true;
 }
 
-std::string json_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '"' || c == '\\') { o += '\\'; o += c; }
-        else if (static_cast<unsigned char>(c) < 0x20) { char b[8]; std::snprintf(b, sizeof b, "\\u%04x", c); o += b; }
-        else o += c;
-    }
-    return o;
-}
 
 }  // namespace
 
@@ -135,6 +129,16 @@ int run_render(const RenderArgs& args) {
     opt.time_budget_s = args.time_s.value_or(0);
     opt.spp = args.spp.value_or(args.time_s ? 0 : s.spp);
     opt.cancel = args.cancel;
+    if (args.write_strategies) {
+        if (s.integrator != "bdpt") { print_error("--write-strategies needs --integrator bdpt"); return 2; }
+        std::error_code ec;
+        fs::create_directories(*args.write_strategies, ec);
+        if (!fs::is_directory(*args.write_strategies, ec)) {
+            print_error("cannot create the strategies folder '" + *args.write_strategies + "'");
+            return 2;
+        }
+        opt.write_strategies_dir = *args.write_strategies;
+    }
     ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO));
     opt.progress = [&](const RenderProgress& p) { bar.update(p); };
 
@@ -148,19 +152,17 @@ int run_render(const RenderArgs& args) {
 
     double sps = result.seconds > 0 ? double(result.samples) / result.seconds : 0;
     if (args.stats) {
-        char buf[1024];
-        std::snprintf(buf, sizeof buf,
-                      "{\n  \"integrator\": \"%s\",\n  \"spp\": %d,\n  \"seconds\": %.6f,\n  \"threads\": %d,\n"
-                      "  \"rays\": %llu,\n  \"samples\": %llu,\n  \"samples_per_second\": %.3f,\n  \"rays_per_second\": %.3f,\n"
-                      "  \"invalid_samples\": %llu,\n  \"resolution\": [%d, %d],\n  \"accel\": \"%s\",\n"
-                      "  \"accel_build_ms\": %.3f,\n  \"triangles\": %zu,\n  \"cancelled\": %s,\n  \"scene\": \"%s\",\n  \"output\": \"%s\"\n}\n",
-                      integrator->name(), result.spp, result.seconds, thread_count(),
-                      static_cast<unsigned long long>(result.rays), static_cast<unsigned long long>(result.samples), sps,
-                      result.seconds > 0 ? double(result.rays) / result.seconds : 0.0,
-                      static_cast<unsigned long long>(result.invalid_samples), scene->camera.width(), scene->camera.height(),
-                      scene->accel() ? scene->accel()->name() : "none", scene->accel_build_ms, scene->triangle_count(),
-                      result.cancelled ? "true" : "false", json_escape(args.scene).c_str(), json_escape(output).c_str());
-        if (!write_text_atomically(*args.stats, buf, io_error)) { print_error(io_error); return 1; }
+        const double rps = result.seconds > 0 ? double(result.rays) / result.seconds : 0.0;
+        const std::string text = fmt::format(
+            "{{\n  \"integrator\": \"{}\",\n  \"spp\": {},\n  \"seconds\": {:.6f},\n  \"threads\": {},\n"
+            "  \"rays\": {},\n  \"samples\": {},\n  \"samples_per_second\": {:.3f},\n  \"rays_per_second\": {:.3f},\n"
+            "  \"invalid_samples\": {},\n  \"resolution\": [{}, {}],\n  \"accel\": \"{}\",\n  \"accel_build_ms\": {:.3f},\n"
+            "  \"triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n  \"output\": \"{}\"\n}}\n",
+            integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
+            result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
+            scene->accel_build_ms, scene->triangle_count(), result.cancelled ? "true" : "false", json::escape(args.scene),
+            json::escape(output));
+        if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {
         std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s, %.2f Msamples/s, %.2f Mrays/s)\n",

@@ -232,3 +232,12 @@ TEST(JsonErrors, TruncationNeverCrashes) {
     EXPECT_EQ(accepted, 0);  // no proper prefix of an object is a document
     EXPECT_TRUE(parse_ok(doc));
 }
+
+TEST(JsonEscape, QuotesBackslashesAndControlCharacters) {
+    EXPECT_EQ(neumann::json::escape("a\"b\\c\nd"), "a\\\"b\\\\c\\u000ad");
+    // What escape writes, parse reads back.
+    neumann::Diagnostics diag;
+    auto v = neumann::json::parse("\"" + neumann::json::escape("x\t\"y\"\\") + "\"", "t.json", diag);
+    ASSERT_TRUE(v) << diag.to_string();
+    EXPECT_EQ(v->string, "x\t\"y\"\\");
+}

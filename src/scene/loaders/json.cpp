@@ -437,4 +437,22 @@ std::optional<Value> parse(std::string_view text, const std::string& file_name, 
     return Parser(text, file_name, diag).run();
 }
 
+std::string escape(std::string_view s) {
+    std::string o;
+    o.reserve(s.size());
+    for (char c : s) {
+        if (c == '"' || c == '\\') {
+            o += '\\';
+            o += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            char b[8];
+            std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+            o += b;
+        } else {
+            o += c;
+        }
+    }
+    return o;
+}
+
 }  // namespace neumann::json

@@ -47,4 +47,7 @@ std::optional<Value> parse(std::string_view text, const std::string& file_name, 
 
 const char* type_name(Type t);
 
+/// s as the inside of a JSON string literal (quotes, backslashes and control characters escaped).
+std::string escape(std::string_view s);
+
 }  // namespace neumann::json
