@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     auto* render = app.add_subcommand("render", "Render a scene to an image");
     render->add_option("scene", args.scene, "Scene file (JSON)")->required();
     render->add_option("-o,--output", args.output, "Output image: .exr/.pfm (linear float), .hdr (RGBE), .png (tone-mapped sRGB)");
-    render->add_option("--integrator", args.integrator, "Integrator: path, ao, normals, albedo");
+    render->add_option("--integrator", args.integrator, "Integrator: path, light, bdpt, ao, normals, albedo");
     render->add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
     render->add_option("--time", args.time_s, "Time budget in seconds (whole passes)")->check(CLI::PositiveNumber);
     render->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     render->add_option("--accel", args.accel, "Acceleration structure: bvh, bvh-sbvh, kdtree, embree, bruteforce");
     render->add_option("--sampler", args.sampler, "Sampler: independent, stratified, sobol");
     render->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
+    render->add_option("--write-strategies", args.write_strategies,
+                       "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder");
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
 
     InfoArgs info_args;

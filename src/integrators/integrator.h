@@ -26,6 +26,7 @@ struct RenderOptions {
     int max_depth = 8;            // scattering events (0 = emitters seen directly)
     const std::atomic<bool>* cancel = nullptr;   // checked between passes
     std::function<void(const RenderProgress&)> progress;
+    std::string write_strategies_dir;  // bdpt: also write each (s, t) strategy's image here ("" = no)
 };
 
 struct RenderResult {
@@ -45,7 +46,7 @@ class Integrator {
     virtual const char* name() const = 0;
 };
 
-/// The integrator with that name ("path", "ao", "normals", "albedo"), or nullptr.
+/// The integrator with that name ("path", "light", "bdpt", "ao", "normals", "albedo"), or nullptr.
 std::unique_ptr<Integrator> make_integrator(const std::string& name);
 std::vector<std::string> integrator_names();
 

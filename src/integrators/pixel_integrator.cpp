@@ -8,6 +8,14 @@
 
 namespace neumann {
 
+Spectrum PixelIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, PixelContext& ctx) const {
+    Vec2f offset = ctx.filter.sample_offset(sampler.get_pixel_2d());
+    Vec2f lens = sampler.get_2d();
+    Ray ray = ctx.scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
+    ++ctx.counters.rays;
+    return Li(ctx.scene, ray, sampler, ctx.options, ctx.counters);
+}
+
 RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& options) const {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
@@ -42,17 +50,15 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         const auto pass_start = clock::now();
         parallel_for(0, int64_t(tiles_x) * tiles_y, [&](int64_t t) {
             PathCounters& c = counters[size_t(this_thread_index())];
-            Sampler sampler(scene.settings.sampler, spp_target == (1 << 30) ? 1024 : spp_target, options.seed);
+            const int sampler_spp = spp_target == (1 << 30) ? 1024 : spp_target;
+            Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
+            PixelContext ctx{scene, options, filter, film, c, sampler_spp};
             const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
             for (int y = y0; y < std::min(y0 + tile, height); ++y)
                 for (int x = x0; x < std::min(x0 + tile, width); ++x)
                     for (int s = first; s < first + n; ++s) {
                         sampler.start_pixel_sample(x, y, s);
-                        Vec2f offset = filter.sample_offset(sampler.get_pixel_2d());
-                        Vec2f lens = sampler.get_2d();
-                        Ray ray = scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
-                        ++c.rays;
-                        Spectrum L = Li(scene, ray, sampler, options, c);
+                        Spectrum L = sample_pixel(x, y, s, sampler, ctx);
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
                         film.add_sample(x, y, L);
                     }
@@ -77,7 +83,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         }
     }
 
-    result.image = film.develop();
+    result.image = film.develop(std::max(spp_done, 1));  // splats: divided by the passes' samples per pixel
     result.spp = spp_done;
     result.seconds = elapsed();
     result.samples = uint64_t(spp_done) * uint64_t(width) * uint64_t(height);

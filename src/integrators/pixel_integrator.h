@@ -6,10 +6,24 @@
 
 namespace neumann {
 
+class Film;
+class PixelFilter;
+
 /// Per-thread counters, padded to avoid false sharing.
 struct alignas(64) PathCounters {
     uint64_t rays = 0;
     uint64_t invalid = 0;
+};
+
+/// What one pixel sample may touch besides its own sampler: the film (for splats, which develop
+/// divided by the samples per pixel done) and the settings of the render.
+struct PixelContext {
+    const Scene& scene;
+    const RenderOptions& options;
+    const PixelFilter& filter;
+    Film& film;
+    PathCounters& counters;
+    int sampler_spp;   // the samples per pixel the pixel sampler was built for
 };
 
 class PixelIntegrator : public Integrator {
@@ -17,6 +31,11 @@ class PixelIntegrator : public Integrator {
     RenderResult render(const Scene& scene, const RenderOptions& options) const override;
 
   protected:
+    /// The estimate for sample `index` of pixel (x, y), the sampler already positioned there. The
+    /// default generates the camera ray through a filter-distributed point and calls Li; light-path
+    /// integrators override it and splat into ctx.film.
+    virtual Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const;
+
     /// Radiance estimate along a camera ray (not yet divided by anything: one sample).
     virtual Spectrum Li(const Scene& scene, const Ray& ray, Sampler& sampler, const RenderOptions& options,
                         PathCounters& counters) const = 0;

@@ -1,5 +1,6 @@
-// The BSDF at a hit expressed in world space: shading-frame conversion, and the geometric-normal
-// test that keeps interpolated normals from leaking light through surfaces (Veach 1997, 5.3).
+// The BSDF at a hit expressed in world space: shading-frame conversion, the geometric-normal
+// test that keeps interpolated normals from leaking light through surfaces, and the adjoint
+// correction that shading normals need when importance flows (Veach 1997, 5.3).
 #pragma once
 #include "scene/scene.h"
 
@@ -19,11 +20,21 @@ struct SurfaceBsdf {
         bool shading_reflect = wo_l.z * wi_l.z > 0;
         return geometric_reflect == shading_reflect;
     }
-    /// f(wo, wi) * |cos theta_i| (shading cosine).
+    /// Importance mode with a shading normal that differs from ng: the adjoint BSDF is not f, but
+    /// f |wo.ns| |wi.ng| / (|wo.ng| |wi.ns|) (Veach 1997, eq. 5.20), so that light paths and camera
+    /// paths estimate the same integral. 1 in radiance mode and on flat-shaded surfaces.
+    float adjoint_correction(const Vec3f& wo_w, const Vec3f& wi_w, Transport mode) const {
+        if (mode == Transport::Radiance || frame.n == ng) return 1;
+        float num = std::abs(dot(wo_w, frame.n) * dot(wi_w, ng));
+        float den = std::abs(dot(wo_w, ng) * dot(wi_w, frame.n));
+        return den > 0 ? num / den : 0.0f;
+    }
+    /// f(wo, wi) * |cos theta_i| (shading cosine), adjoint-corrected in importance mode.
     Spectrum eval(const Vec3f& wo_w, const Vec3f& wi_w, Transport mode) const {
         Vec3f wo = frame.to_local(wo_w), wi = frame.to_local(wi_w);
         if (!consistent(wo_w, wi_w, wo, wi)) return {};
-        return bsdf_eval(bsdf, wo, wi, mode);
+        Spectrum f = bsdf_eval(bsdf, wo, wi, mode);
+        return mode == Transport::Radiance ? f : f * adjoint_correction(wo_w, wi_w, mode);
     }
     float pdf(const Vec3f& wo_w, const Vec3f& wi_w, Transport mode) const {
         return bsdf_pdf(bsdf, frame.to_local(wo_w), frame.to_local(wi_w), mode);
@@ -36,6 +47,10 @@ struct SurfaceBsdf {
         Vec3f wi_w = frame.to_world(s->wi);
         if (!consistent(wo_w, wi_w, wo, s->wi)) return std::nullopt;
         s->wi = wi_w;
+        if (mode == Transport::Importance) {
+            s->weight = s->weight * adjoint_correction(wo_w, wi_w, mode);
+            if (s->weight.is_black()) return std::nullopt;
+        }
         return s;
     }
     bool is_delta() const { return bsdf_is_delta(bsdf); }

@@ -29,3 +29,33 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalImages) {
         if (!(a.image.pixels[i] == c.image.pixels[i])) ++changed;
     EXPECT_GT(changed, a.image.pixels.size() / 2);
 }
+
+TEST(Determinism, BidirectionalImagesDoNotDependOnTheThreadCount) {
+    // Light paths are keyed by (seed, pass, index), never by thread; only the order of the atomic
+    // splat additions changes, which moves the last bits of splatted pixels.
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 1, 3], "look_at": [0, 0.3, 0], "fov": 40, "resolution": [24, 24]},
+      "materials": {"m": {"type": "diffuse", "albedo": 0.7}},
+      "shapes": [{"type": "quad", "material": "m", "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
+                 {"type": "sphere", "center": [0, 0.4, 0], "radius": 0.4, "material": "m"}],
+      "lights": [{"type": "point", "position": [0.5, 1.5, 0.5], "intensity": 3}]})");
+    ASSERT_TRUE(scene);
+    for (const char* name : {"light", "bdpt"}) {
+        set_thread_count(1);
+        RenderResult a = render(*scene, name, 8, 3, 4);
+        set_thread_count(2);
+        RenderResult b = render(*scene, name, 8, 3, 4);
+        set_thread_count(0);
+        double max_rel = 0;
+        for (size_t i = 0; i < a.image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) {
+                double x = a.image.pixels[i][c], y = b.image.pixels[i][c];
+                max_rel = std::max(max_rel, std::abs(x - y) / std::max(1e-6, std::abs(x)));
+            }
+        EXPECT_LT(max_rel, 1e-4) << name;
+        RenderResult c = render(*scene, name, 8, 4, 4);
+        size_t changed = 0;
+        for (size_t i = 0; i < a.image.pixels.size(); ++i) changed += !(a.image.pixels[i] == c.image.pixels[i]);
+        EXPECT_GT(changed, a.image.pixels.size() / 2) << name << ": another seed must change the image";
+    }
+}

@@ -1,0 +1,403 @@
+// Bidirectional path tracing: subpath generation, the four kinds of connection (s = 0, s = 1,
+// t = 1, s, t >= 2) and the MIS weight walk over stored densities (Veach 1997, 10.2-10.4;
+// pbrt-v3 16.3.2-16.3.4). Equation numbers refer to docs/bdpt.md.
+#include "integrators/bdpt.h"
+
+#include <filesystem>
+
+#include "film/film.h"
+#include "film/filter.h"
+#include "film/io/image_io.h"
+
+namespace neumann {
+
+namespace {
+
+Transport other(Transport m) { return m == Transport::Radiance ? Transport::Importance : Transport::Radiance; }
+
+float scene_radius(const Scene& scene) {
+    Bounds3f b = scene.bounds();
+    return std::max(length(b.hi - b.lo) * 0.5f, 1e-3f);
+}
+
+// Shadow ray between two vertices (either may be the camera, a light or an infinite light).
+bool unoccluded(const Scene& scene, const PathVertex& a, const PathVertex& b, uint64_t& rays) {
+    ++rays;
+    const PathVertex& from = a.type == VertexType::Surface ? a : b;
+    const PathVertex& to = a.type == VertexType::Surface ? b : a;
+    if (from.type != VertexType::Surface) {
+        // Neither is a surface (cannot happen for the strategies used: s + t >= 3).
+        Ray r{from.p, normalize(to.p - from.p)};
+        r.tmax = length(to.p - from.p) * (1 - 1e-4f);
+        return !scene.occluded(r);
+    }
+    Ray r = to.infinite ? spawn_ray(from.hit, -to.ng) : spawn_ray_to(from.hit, to.p);
+    if (to.type == VertexType::Surface) {
+        // Stop short of the far surface by its own error bound as well as by the relative margin.
+        float d = length(to.p - r.o);
+        float margin = (dot(abs(to.ng), to.hit.p_error) + max_component(to.hit.p_error)) * 2;
+        if (d > 0) r.tmax = std::min(r.tmax, std::max(0.0f, 1 - margin / d));
+    }
+    return !scene.occluded(r);
+}
+
+}  // namespace
+
+int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
+                Transport mode, PathVertex* path, uint64_t& rays) {
+    if (max_vertices <= 0) return 0;
+    int n = 0;
+    float pdf_fwd = pdf_w;
+    for (;;) {
+        SurfaceHit hit;
+        ++rays;
+        PathVertex& prev = path[n - 1];
+        if (!scene.intersect(ray, hit)) {
+            if (mode == Transport::Radiance) {
+                // Escaped: a vertex on "the" infinite light (all of them together), eq. (10).
+                PathVertex& v = path[n];
+                v = PathVertex{};
+                v.type = VertexType::Light;
+                v.infinite = true;
+                v.ng = -ray.d;
+                v.p = ray.o + ray.d * (4 * scene_radius(scene));
+                v.beta = beta;
+                v.pdf_fwd = pdf_fwd;  // solid angle (convert_density toward an infinite vertex)
+                ++n;
+            }
+            break;
+        }
+        PathVertex& v = path[n];
+        v = make_surface_vertex(scene, hit, ray.d, beta);
+        v.pdf_fwd = convert_density(prev, pdf_fwd, v);
+        if (++n >= max_vertices) break;
+        float u_lobe = sampler.get_1d();
+        Vec2f u = sampler.get_2d();
+        auto bs = v.bsdf->sample(v.wo, u_lobe, u, mode);
+        if (!bs) break;
+        beta *= bs->weight;
+        pdf_fwd = bs->pdf;
+        float pdf_rev = v.bsdf->pdf(bs->wi, v.wo, other(mode));
+        if (bs->is_delta) {
+            v.delta = true;
+            pdf_fwd = pdf_rev = 0;
+        }
+        prev.pdf_rev = convert_density(v, pdf_rev, prev);
+        if (beta.is_black() || !beta.is_valid()) break;
+        ray = spawn_ray(hit, bs->wi);
+    }
+    return n;
+}
+
+int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler, int max_vertices, PathVertex* path,
+                            uint64_t& rays) {
+    if (max_vertices <= 0) return 0;
+    // The ray was generated with density proportional to the pixel's importance: beta = We / pdf = 1.
+    path[0] = make_camera_vertex(ray.o, Spectrum(1.0f));
+    float pdf_pos = 0, pdf_dir = 0;
+    scene.camera.pdf_We(ray.d, pdf_pos, pdf_dir);
+    path[0].pdf_fwd = pdf_pos;
+    return random_walk(scene, ray, sampler, Spectrum(1.0f), pdf_dir, max_vertices - 1, Transport::Radiance, path + 1,
+                       rays) + 1;
+}
+
+int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays) {
+    if (max_vertices <= 0 || scene.light_sampler.size() == 0) return 0;
+    float u_light = sampler.get_1d();
+    Vec2f u_pos = sampler.get_2d(), u_dir = sampler.get_2d();
+    float pick = 0;
+    int li = scene.light_sampler.sample(u_light, pick);
+    if (li < 0 || !(pick > 0)) return 0;
+    const Light& light = scene.lights[size_t(li)];
+    EmitSample e = sample_Le(light, u_pos, u_dir);
+    if (!(e.pdf_pos_a > 0) || !(e.pdf_dir_w > 0) || e.Le.is_black()) return 0;
+    PathVertex& v0 = path[0];
+    v0 = PathVertex{};
+    v0.type = VertexType::Light;
+    v0.p = e.ray.o;
+    v0.ng = e.n_light;
+    v0.light = li;
+    v0.infinite = is_infinite_light(light);
+    v0.beta = e.Le / (pick * e.pdf_pos_a);
+    v0.pdf_fwd = pick * e.pdf_pos_a;
+    // Point and spot lights have no surface: no cosine at the origin.
+    float cos_l = e.n_light == Vec3f(0) ? 1.0f : std::abs(dot(e.n_light, e.ray.d));
+    Spectrum beta = e.Le * (cos_l / (pick * e.pdf_pos_a * e.pdf_dir_w));
+    Ray ray = e.ray;
+    if (!v0.infinite && !(e.n_light == Vec3f(0))) {
+        // The origin lies on the emitting surface: step off it as spawned rays do, with a bound on
+        // the rounding of an interpolated point, or the walk would find the emitter itself at t = 0.
+        Vec3f p_error = abs(ray.o) * gamma_bound(16) + Vec3f(1e-30f);
+        ray.o = offset_ray_origin(ray.o, p_error, e.n_light, ray.d);
+    }
+    int n = random_walk(scene, ray, sampler, beta, e.pdf_dir_w, max_vertices - 1, Transport::Importance, path + 1, rays) + 1;
+    if (v0.infinite) {
+        // For infinite lights the roles swap: the "position" is the direction (solid angle, over all
+        // infinite lights), the "direction" the point on the disk, whose planar density becomes an
+        // area density at the first hit through its cosine (eq. 11).
+        if (n > 1) path[1].pdf_fwd = e.pdf_pos_a * (path[1].on_surface() ? std::abs(dot(e.ray.d, path[1].ng)) : 1.0f);
+        v0.pdf_fwd = infinite_light_density(scene, -e.ray.d);
+    }
+    return n;
+}
+
+float mis_weight(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera,
+                 const PathVertex* sampled, int s, int t, float power, const BdptTestHooks* hooks) {
+    if (s + t == 2) return 1;
+    // Local copies of the three numbers per vertex the walk reads, updated for this strategy.
+    thread_local std::vector<float> pdfs;
+    thread_local std::vector<char> deltas;
+    pdfs.resize(size_t(2 * (s + t)));
+    deltas.resize(size_t(s + t));
+    float *lf = pdfs.data(), *lr = lf + s, *cf = lr + s, *cr = cf + t;
+    char *ld = deltas.data(), *cd = ld + s;
+    auto light_v = [&](int i) -> const PathVertex& { return (i == 0 && s == 1 && sampled) ? *sampled : light[size_t(i)]; };
+    auto camera_v = [&](int i) -> const PathVertex& { return (i == 0 && t == 1 && sampled) ? *sampled : camera[size_t(i)]; };
+    for (int i = 0; i < s; ++i) { lf[i] = light_v(i).pdf_fwd; lr[i] = light_v(i).pdf_rev; ld[i] = light_v(i).delta; }
+    for (int i = 0; i < t; ++i) { cf[i] = camera_v(i).pdf_fwd; cr[i] = camera_v(i).pdf_rev; cd[i] = camera_v(i).delta; }
+
+    const PathVertex* qs = s > 0 ? &light_v(s - 1) : nullptr;
+    const PathVertex* pt = t > 0 ? &camera_v(t - 1) : nullptr;
+    const PathVertex* qs_m = s > 1 ? &light_v(s - 2) : nullptr;
+    const PathVertex* pt_m = t > 1 ? &camera_v(t - 2) : nullptr;
+    // The connection's end vertices are sampled by this strategy, so they count as non-delta, and
+    // the reverse densities around the connection follow from the other subpath (eqs. 14-17).
+    if (pt) cd[t - 1] = false;
+    if (qs) ld[s - 1] = false;
+    if (pt) cr[t - 1] = s > 0 ? vertex_pdf(scene, *qs, qs_m, *pt, Transport::Importance) : pdf_light_origin(scene, *pt, *pt_m);
+    if (pt_m) cr[t - 2] = s > 0 ? vertex_pdf(scene, *pt, qs, *pt_m, Transport::Importance) : pdf_light(scene, *pt, *pt_m);
+    if (qs) lr[s - 1] = vertex_pdf(scene, *pt, pt_m, *qs, Transport::Radiance);
+    if (qs_m) lr[s - 2] = vertex_pdf(scene, *qs, pt, *qs_m, Transport::Radiance);
+
+    // Ratios p_i / p_s of the other strategies' densities, walking outward from the connection
+    // (eq. 18); a zero density (delta) is remapped to 1 and its strategies are skipped.
+    auto remap0 = [](float f) { return f != 0 ? f : 1.0f; };
+    auto ratio = [](float x, float pw) { return pw == 2 ? x * x : (pw == 1 ? x : std::pow(x, pw)); };
+    const float light_power = hooks && hooks->light_side_mis_power > 0 ? hooks->light_side_mis_power : power;
+    double sum = 0, ri = 1;
+    for (int i = t - 1; i > 0; --i) {
+        ri *= ratio(remap0(cr[i]) / remap0(cf[i]), power);
+        if (!cd[i] && !cd[i - 1]) sum += ri;
+    }
+    ri = 1;
+    for (int i = s - 1; i >= 0; --i) {
+        ri *= ratio(remap0(lr[i]) / remap0(lf[i]), light_power);
+        bool delta_before = i > 0 ? ld[i - 1] : is_delta_light_vertex(scene, light_v(0));
+        if (!ld[i] && !delta_before) sum += ri;
+    }
+    float w = float(1 / (1 + sum));
+    return std::isfinite(w) ? w : 0.0f;
+}
+
+std::vector<float> strategy_weights(const Scene& scene, std::span<const PathVertex> full, float power,
+                                    const BdptTestHooks* hooks) {
+    const int n = int(full.size());
+    std::vector<float> weights(size_t(std::max(n, 0)), 0.0f);
+    if (n < 2) return weights;
+    // Densities from the light end (importance) and from the camera end (radiance), per vertex.
+    std::vector<float> from_light(size_t(n), 0), from_camera(size_t(n), 0);
+    PathVertex light0 = full[0];
+    light0.type = VertexType::Light;  // the emitter as the start of a light subpath
+    from_light[0] = pdf_light_origin(scene, light0, full[1]);
+    from_light[1] = pdf_light(scene, light0, full[1]);
+    for (int j = 2; j < n; ++j) from_light[size_t(j)] = vertex_pdf(scene, full[size_t(j - 1)], &full[size_t(j - 2)], full[size_t(j)], Transport::Importance);
+    from_camera[size_t(n - 1)] = 1;
+    from_camera[size_t(n - 2)] = vertex_pdf(scene, full[size_t(n - 1)], nullptr, full[size_t(n - 2)], Transport::Radiance);
+    for (int j = n - 3; j >= 0; --j) from_camera[size_t(j)] = vertex_pdf(scene, full[size_t(j + 1)], &full[size_t(j + 2)], full[size_t(j)], Transport::Radiance);
+    for (int s = 0; s < n; ++s) {
+        const int t = n - s;
+        std::vector<PathVertex> lp, cp;
+        for (int j = 0; j < s; ++j) {
+            PathVertex v = j == 0 ? light0 : full[size_t(j)];
+            v.pdf_fwd = from_light[size_t(j)];
+            v.pdf_rev = from_camera[size_t(j)];
+            lp.push_back(v);
+        }
+        for (int i = 0; i < t; ++i) {
+            PathVertex v = full[size_t(n - 1 - i)];
+            v.pdf_fwd = from_camera[size_t(n - 1 - i)];
+            v.pdf_rev = from_light[size_t(n - 1 - i)];
+            cp.push_back(v);
+        }
+        // Only strategies whose own connection vertices are connectible can sample the path.
+        bool possible = true;
+        if (s > 0 && t > 0) possible = lp.back().connectible() && cp.back().connectible();
+        if (s == 0) possible = cp.back().is_light() && !is_delta_light_vertex(scene, light0);
+        if (s == 1 && t == 1) possible = false;
+        weights[size_t(s)] = possible ? mis_weight(scene, lp, cp, nullptr, s, t, power, hooks) : 0.0f;
+    }
+    return weights;
+}
+
+Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera, int s,
+                      int t, Pcg32& rng, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks,
+                      bool weighted) {
+    weight = 0;
+    if (t > 1 && s != 0 && camera[size_t(t - 1)].type == VertexType::Light) return {};
+    Spectrum L;
+    PathVertex sampled;
+    bool has_sampled = false;
+    if (s == 0) {
+        // The camera subpath found an emitter by itself (eq. 12).
+        const PathVertex& pt = camera[size_t(t - 1)];
+        if (!pt.is_light()) return {};
+        L = pt.beta * vertex_Le(scene, pt, camera[size_t(t - 2)]);
+    } else if (t == 1) {
+        // Connect the light subpath to a point on the lens and splat (eq. 13).
+        const PathVertex& qs = light[size_t(s - 1)];
+        if (!qs.connectible() || qs.type != VertexType::Surface) return {};
+        Vec2f u{rng.next_float(), rng.next_float()};
+        auto cs = scene.camera.sample_Wi(qs.p, u);
+        if (!cs || !(cs->pdf_w > 0)) return {};
+        sampled = make_camera_vertex(cs->p_lens, cs->importance / cs->pdf_w);
+        has_sampled = true;
+        L = qs.beta * vertex_f(qs, sampled, Transport::Importance) * sampled.beta;
+        if (L.is_black() || !unoccluded(scene, qs, sampled, rays)) return {};
+        raster = cs->raster;
+    } else if (s == 1) {
+        // Next-event estimation: a fresh point on a light chosen by power (eq. 12 with sample_Li).
+        const PathVertex& pt = camera[size_t(t - 1)];
+        if (!pt.connectible() || pt.type != VertexType::Surface) return {};
+        float pick = 0;
+        float u_light = rng.next_float();
+        Vec2f u{rng.next_float(), rng.next_float()};
+        int li = scene.light_sampler.sample(u_light, pick);
+        if (li < 0 || !(pick > 0)) return {};
+        const Light& lt = scene.lights[size_t(li)];
+        LightSample ls = sample_Li(lt, pt.p, u);
+        if (!(ls.pdf_w > 0) || ls.radiance.is_black()) return {};
+        sampled.type = VertexType::Light;
+        sampled.p = ls.p_light;
+        sampled.ng = ls.n_light;
+        sampled.light = li;
+        sampled.infinite = is_infinite_light(lt);
+        if (sampled.infinite) sampled.ng = -ls.wi;
+        sampled.beta = ls.radiance / (ls.pdf_w * pick);
+        sampled.pdf_fwd = pdf_light_origin(scene, sampled, pt);
+        has_sampled = true;
+        L = pt.beta * vertex_f(pt, sampled, Transport::Radiance) * sampled.beta;
+        if (L.is_black() || !unoccluded(scene, pt, sampled, rays)) return {};
+    } else {
+        // Both subpaths end on surfaces: join them with the geometry term 1 / d^2 (the cosines are
+        // in the BSDF evaluations).
+        const PathVertex& qs = light[size_t(s - 1)];
+        const PathVertex& pt = camera[size_t(t - 1)];
+        if (!qs.connectible() || !pt.connectible()) return {};
+        float d2 = distance_squared(qs.p, pt.p);
+        if (!(d2 > 0)) return {};
+        L = qs.beta * vertex_f(qs, pt, Transport::Importance) * vertex_f(pt, qs, Transport::Radiance) * pt.beta / d2;
+        if (L.is_black() || !unoccluded(scene, qs, pt, rays)) return {};
+    }
+    if (L.is_black()) return {};
+    if (!weighted) { weight = 1; return L; }
+    weight = mis_weight(scene, light.first(size_t(s)), camera.first(size_t(t)), has_sampled ? &sampled : nullptr, s, t, 2,
+                        hooks);
+    return L;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The integrator
+
+struct BdptIntegrator::StrategyFilms {
+    int max_depth = 0;
+    std::vector<std::unique_ptr<Film>> weighted, unweighted;
+    std::vector<int> s_of, t_of;
+    std::vector<int> index;  // (s, t) -> slot, -1 when unused
+    int stride = 0;
+
+    StrategyFilms(int w, int h, int depth) : max_depth(depth), stride(depth + 3) {
+        index.assign(size_t(stride * stride), -1);
+        for (int n = 3; n <= depth + 2; ++n)  // path vertices; n = 2 is s = 0, t = 2 only
+            for (int s = 0; s < n; ++s) add(w, h, s, n - s);
+        add(w, h, 0, 2);
+    }
+    void add(int w, int h, int s, int t) {
+        if (s == 1 && t == 1) return;
+        index[size_t(s * stride + t)] = int(weighted.size());
+        weighted.push_back(std::make_unique<Film>(w, h));
+        unweighted.push_back(std::make_unique<Film>(w, h));
+        s_of.push_back(s);
+        t_of.push_back(t);
+    }
+    void record(int s, int t, Vec2f raster, const Spectrum& L, float w) {
+        int i = index[size_t(s * stride + t)];
+        if (i < 0) return;
+        weighted[size_t(i)]->add_splat(raster, L * w);
+        unweighted[size_t(i)]->add_splat(raster, L);
+    }
+};
+
+Spectrum BdptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const {
+    const Scene& scene = ctx.scene;
+    const int max_depth = std::max(0, ctx.options.max_depth);
+    thread_local std::vector<PathVertex> cam_buf, light_buf;
+    if (cam_buf.size() < size_t(max_depth + 2)) cam_buf.resize(size_t(max_depth + 2));
+    if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));
+
+    Vec2f offset = ctx.filter.sample_offset(sampler.get_pixel_2d());
+    Vec2f lens = sampler.get_2d();
+    Ray ray = scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
+    const int nc = generate_camera_subpath(scene, ray, sampler, max_depth + 2, cam_buf.data(), ctx.counters.rays);
+
+    Sampler light_sampler(scene.settings.sampler, ctx.sampler_spp, light_path_seed(ctx.options.seed));
+    light_sampler.start_pixel_sample(x, y, index);
+    const int nl = generate_light_subpath(scene, light_sampler, max_depth + 1, light_buf.data(), ctx.counters.rays);
+
+    // Connection numbers (lens and light points) from a stream keyed by the same sample.
+    Pcg32 rng = Pcg32::stream(hash_combine(ctx.options.seed, 0x636f6e6e656374ull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),
+                              uint64_t(uint32_t(index)));
+    std::span<const PathVertex> cam(cam_buf.data(), size_t(nc)), lig(light_buf.data(), size_t(nl));
+    const Vec2f pixel_centre{float(x) + 0.5f, float(y) + 0.5f};
+    Spectrum L;
+    for (int t = 1; t <= nc; ++t)
+        for (int s = 0; s <= nl; ++s) {
+            int depth = s + t - 2;
+            if ((s == 1 && t == 1) || depth < 0 || depth > max_depth) continue;
+            Vec2f raster;
+            float w = 0;
+            Spectrum c = connect_bdpt(scene, lig, cam, s, t, rng, raster, w, ctx.counters.rays, &test_hooks);
+            if (c.is_black()) continue;
+            Spectrum cw = c * w;
+            if (!cw.is_valid() || !c.is_valid()) { ++ctx.counters.invalid; continue; }
+            if (t == 1) { c = c * test_hooks.splat_scale; cw = cw * test_hooks.splat_scale; }
+            if (strategy_films_) strategy_films_->record(s, t, t == 1 ? raster : pixel_centre, c, w);
+            if (t == 1) ctx.film.add_splat(raster, cw);
+            else L += cw;
+        }
+    return L;
+}
+
+RenderResult BdptIntegrator::render_with_strategies(const Scene& scene, const RenderOptions& options,
+                                                    std::vector<StrategyImage>& strategies) const {
+    StrategyFilms films(scene.camera.width(), scene.camera.height(), std::max(0, options.max_depth));
+    strategy_films_ = &films;
+    RenderResult r = PixelIntegrator::render(scene, options);
+    strategy_films_ = nullptr;
+    strategies.clear();
+    for (size_t i = 0; i < films.weighted.size(); ++i) {
+        StrategyImage si;
+        si.s = films.s_of[i];
+        si.t = films.t_of[i];
+        si.weighted = films.weighted[i]->develop(std::max(r.spp, 1));
+        si.unweighted = films.unweighted[i]->develop(std::max(r.spp, 1));
+        strategies.push_back(std::move(si));
+    }
+    return r;
+}
+
+RenderResult BdptIntegrator::render(const Scene& scene, const RenderOptions& options) const {
+    if (options.write_strategies_dir.empty()) return PixelIntegrator::render(scene, options);
+    std::vector<StrategyImage> strategies;
+    RenderResult r = render_with_strategies(scene, options, strategies);
+    std::error_code ec;
+    std::filesystem::create_directories(options.write_strategies_dir, ec);
+    for (const StrategyImage& si : strategies) {
+        std::string base = options.write_strategies_dir + "/s" + std::to_string(si.s) + "_t" + std::to_string(si.t);
+        std::string err;
+        if (!write_image(base + "_weighted.exr", si.weighted, err) || !write_image(base + "_unweighted.exr", si.unweighted, err))
+            std::fprintf(stderr, "neumann: warning: %s\n", err.c_str());
+    }
+    return r;
+}
+
+}  // namespace neumann

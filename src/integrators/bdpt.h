@@ -1,0 +1,81 @@
+// Bidirectional path tracing (Veach 1997, ch. 10; pbrt-v3 16.3): a camera subpath and a light
+// subpath per pixel sample, joined by every connection strategy (s, t) and combined with power-
+// heuristic MIS computed from the forward and reverse area densities stored on the vertices.
+// docs/bdpt.md.
+#pragma once
+#include <memory>
+#include <span>
+#include <vector>
+#include "integrators/path_vertex.h"
+#include "integrators/pixel_integrator.h"
+
+namespace neumann {
+
+/// Deliberate defects for negative-control tests only (never reachable from the command line).
+struct BdptTestHooks {
+    float light_side_mis_power = 0;  // > 0: exponent used for the light half of the MIS ratios
+    float splat_scale = 1;           // multiplies every splat (t = 1 contributions)
+};
+
+/// Walks from `ray` (the direction sampled with solid-angle density pdf_w at path[-1]) and appends
+/// up to max_vertices vertices to path, storing forward and reverse densities; returns how many.
+/// In radiance mode a ray that leaves the scene adds an infinite light vertex.
+int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
+                Transport mode, PathVertex* path, uint64_t& rays);
+/// Camera subpath: the lens vertex and up to max_vertices - 1 more.
+int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler, int max_vertices, PathVertex* path,
+                            uint64_t& rays);
+/// Light subpath: a light chosen by power, a point and direction from sample_Le, then a walk.
+int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays);
+
+/// MIS weight of strategy (s, t) for the path made of light[0..s) and camera[0..t); `sampled`
+/// replaces light[0] (s = 1) or camera[0] (t = 1) when that vertex was resampled by the connection.
+/// power is the power heuristic's exponent (1 = balance heuristic).
+float mis_weight(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera,
+                 const PathVertex* sampled, int s, int t, float power = 2, const BdptTestHooks* hooks = nullptr);
+
+/// The weights of every strategy s = 0..n-1 (t = n - s) that could have produced the full path
+/// full[0..n) (full[0] on a light, full[n-1] the camera vertex), with every density recomputed from
+/// the geometry; they sum to 1 over the strategies that can sample the path (a test of the MIS).
+std::vector<float> strategy_weights(const Scene& scene, std::span<const PathVertex> full, float power = 2,
+                                    const BdptTestHooks* hooks = nullptr);
+
+/// Unweighted contribution of strategy (s, t); weight receives its MIS weight and raster the film
+/// position for t = 1. Zero when the strategy does not apply or the connection is blocked.
+/// weighted = false skips the MIS computation (weight = 1), as light tracing alone needs.
+Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera, int s,
+                      int t, Pcg32& rng, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks = nullptr,
+                      bool weighted = true);
+
+/// One (s, t) strategy's image, weighted by MIS and unweighted (each alone estimates the paths of
+/// s + t vertices it can sample).
+struct StrategyImage {
+    int s = 0, t = 0;
+    Image weighted, unweighted;
+};
+
+class BdptIntegrator : public PixelIntegrator {
+  public:
+    const char* name() const override { return "bdpt"; }
+    /// Also writes options.write_strategies_dir/s<S>_t<T>_{weighted,unweighted}.exr when set.
+    RenderResult render(const Scene& scene, const RenderOptions& options) const override;
+    /// Renders and returns every strategy's images as well.
+    RenderResult render_with_strategies(const Scene& scene, const RenderOptions& options,
+                                        std::vector<StrategyImage>& strategies) const;
+    BdptTestHooks test_hooks;
+
+  protected:
+    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override { return {}; }
+    Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const override;
+
+  private:
+    struct StrategyFilms;
+    // Set only for the duration of render_with_strategies (one render at a time per object).
+    mutable StrategyFilms* strategy_films_ = nullptr;
+};
+
+/// Seed of the light-subpath sampler: a stream of its own beside the camera's, keyed by the same
+/// (pixel, sample index), so the light path does not depend on the camera path's length.
+inline uint64_t light_path_seed(uint64_t seed) { return hash_combine(seed, 0x6c696768747061ull); }
+
+}  // namespace neumann

@@ -1,0 +1,117 @@
+// Light tracing, BDPT and path tracing agree per 4x4 image block on a Cornell box with glossy and
+// glass spheres (area, point and spot light) and on an open scene under an environment and a
+// directional light (TESTING.md D). Each estimate's error bar comes from K = 16 independent runs
+// (seeds), so it is valid for splatted estimators too. Light tracing is compared only on pixels it
+// can see (no emitter, no delta surface, no sky at the first hit). Negative controls: a splat scale
+// off by (1 + 1/width) and an MIS weight whose light-side ratios lost their power must be rejected.
+#include "bdpt_helpers.h"
+
+#include "integrators/path.h"
+
+using namespace neumann;
+using namespace neumann::test;
+
+namespace {
+
+constexpr int kRuns = 16, kBlocks = 4;
+
+struct Case {
+    std::string name;
+    std::string json;
+    int spp_path, spp_light, spp_bdpt;
+    bool bdpt_splat_control;  // t = 1 carries enough weight here for a 4% splat error to show
+};
+
+std::vector<Case> cases() {
+    return {{"cornell-area", small_cornell("area"), 64, 32, 16, true},
+            {"cornell-point", small_cornell("point", true), 32, 32, 8, true},
+            {"cornell-spot", small_cornell("spot", true), 32, 32, 8, false},
+            {"environment", env_scene(), 32, 64, 8, false}};
+}
+
+constexpr int kDepth = 5;
+
+}  // namespace
+
+TEST(Agreement, LightTracerMatchesPathTracerWhereItCanSee) {
+    for (const Case& c : cases()) {
+        auto scene = scene_from_json(c.json);
+        ASSERT_TRUE(scene);
+        auto mask = light_tracing_visible(*scene);
+        PathIntegrator path;
+        LightTracerIntegrator light;
+        BlockStats ref = block_stats(*scene, path, c.spp_path, kDepth, kRuns, kBlocks, mask, 100);
+        BlockStats lt = block_stats(*scene, light, c.spp_light, kDepth, kRuns, kBlocks, mask, 200);
+        Agreement g = compare(lt, ref);
+        EXPECT_TRUE(agrees(g)) << c.name << ": " << describe(g);
+        EXPECT_LT(g.image_rel_se, 0.015) << c.name << ": too noisy to be a test";
+        // Negative control: every splat scaled by (1 + 1/W), the classic normalisation slip.
+        LightTracerIntegrator broken;
+        broken.test_hooks.splat_scale = 1 + 1.0f / float(scene->camera.width());
+        Agreement gb = compare(block_stats(*scene, broken, c.spp_light, kDepth, kRuns, kBlocks, mask, 200), ref);
+        EXPECT_FALSE(agrees(gb)) << c.name << " (splat x(1+1/W) must be rejected): " << describe(gb);
+    }
+}
+
+TEST(Agreement, BdptMatchesPathTracerEverywhere) {
+    for (const Case& c : cases()) {
+        auto scene = scene_from_json(c.json);
+        ASSERT_TRUE(scene);
+        std::vector<bool> all(size_t(scene->camera.width() * scene->camera.height()), true);
+        PathIntegrator path;
+        BdptIntegrator bdpt;
+        BlockStats ref = block_stats(*scene, path, c.spp_path, kDepth, kRuns, kBlocks, all, 300);
+        BlockStats bd = block_stats(*scene, bdpt, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400);
+        Agreement g = compare(bd, ref);
+        EXPECT_TRUE(agrees(g)) << c.name << ": " << describe(g);
+        EXPECT_LT(g.image_rel_se, 0.015) << c.name << ": too noisy to be a test";
+        BdptIntegrator broken;
+        broken.test_hooks.light_side_mis_power = 1;  // power dropped on one half of the ratio walk
+        Agreement gb = compare(block_stats(*scene, broken, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400), ref);
+        EXPECT_FALSE(agrees(gb)) << c.name << " (MIS power dropped on the light side must be rejected): " << describe(gb);
+        if (!c.bdpt_splat_control) continue;
+        BdptIntegrator broken_splat;
+        broken_splat.test_hooks.splat_scale = 1 + 1.0f / float(scene->camera.width());
+        Agreement gs = compare(block_stats(*scene, broken_splat, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400), ref);
+        EXPECT_FALSE(agrees(gs)) << c.name << " (splat x(1+1/W) must be rejected): " << describe(gs);
+    }
+}
+
+TEST(Agreement, LightTracerAndBdptAgreeOnPointLightCausticsPathTracingCannotSee) {
+    // A point light's caustic through smooth glass: no path-tracing strategy samples it (a delta
+    // light seen through a delta BSDF), but light tracing and BDPT both do.
+    auto scene = scene_from_json(small_cornell("point", false));
+    ASSERT_TRUE(scene);
+    auto mask = light_tracing_visible(*scene);
+    LightTracerIntegrator light;
+    BdptIntegrator bdpt;
+    BlockStats lt = block_stats(*scene, light, 32, kDepth, kRuns, kBlocks, mask, 500);
+    BlockStats bd = block_stats(*scene, bdpt, 8, kDepth, kRuns, kBlocks, mask, 600);
+    Agreement g = compare(bd, lt);
+    EXPECT_TRUE(agrees(g)) << describe(g);
+    // The caustic is really there: path tracing misses it and is rejected by the same test.
+    PathIntegrator path;
+    Agreement gp = compare(block_stats(*scene, path, 32, kDepth, kRuns, kBlocks, mask, 700), lt);
+    EXPECT_FALSE(agrees(gp)) << "path tracing should miss the caustic: " << describe(gp);
+}
+
+TEST(Agreement, LightTracerMatchesPathTracerOnInterpolatedNormals) {
+    // A coarse teapot has shading normals far from its geometric ones: without the adjoint
+    // correction in importance mode (docs/bdpt.md eq. 19) light tracing is brighter on its lit side
+    // (block z up to 7 in this set-up when the correction was removed by hand).
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 2.5, 5], "look_at": [0, 0.7, 0], "fov": 35, "resolution": [24, 24]},
+      "sampler": {"type": "independent"},
+      "materials": {"floor": {"type": "diffuse", "albedo": 0.5}, "tea": {"type": "diffuse", "albedo": 0.8}},
+      "shapes": [{"type": "quad", "material": "floor", "vertices": [[-4, 0, -4], [-4, 0, 4], [4, 0, 4], [4, 0, -4]]},
+                 {"type": "teapot", "subdivisions": 3, "material": "tea", "transform": {"scale": 0.5}}],
+      "lights": [{"type": "point", "position": [1.5, 3, 2], "intensity": 8}]})");
+    ASSERT_TRUE(scene);
+    auto mask = light_tracing_visible(*scene);
+    PathIntegrator path;
+    LightTracerIntegrator light;
+    Agreement g = compare(block_stats(*scene, light, 32, 3, kRuns, kBlocks, mask, 800),
+                          block_stats(*scene, path, 32, 3, kRuns, kBlocks, mask, 900));
+    EXPECT_TRUE(agrees(g)) << describe(g);
+    EXPECT_LT(g.image_rel_se, 0.015);
+}

@@ -1,0 +1,74 @@
+// Light tracing and BDPT in the closed emitting box of analytic_test.cpp (TESTING.md C1): walls
+// that emit Le and reflect rho give Le * sum_{k=0..n} rho^k at max depth n; light tracing cannot
+// see the emission itself (k = 0). Negative control: a splat scale of (1 + 1/W) is rejected.
+#include "bdpt_helpers.h"
+
+using namespace neumann;
+using namespace neumann::test;
+
+namespace {
+
+const float kLe = 0.5f, kRho = 0.6f;
+
+std::unique_ptr<Scene> closed_box() {
+    std::string quads;
+    const float c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+    const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 5, 6, 2}};
+    for (int f = 0; f < 6; ++f) {
+        quads += std::string(f ? "," : "") + R"({"type": "quad", "material": "wall", "emission": )" + std::to_string(kLe) +
+                 R"(, "two_sided": true, "vertices": [)";
+        for (int k = 0; k < 4; ++k) {
+            const float* p = c[faces[f][k]];
+            quads += (k ? "," : "") + std::string("[") + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "]";
+        }
+        quads += "]}";
+    }
+    return scene_from_json(R"({
+      "camera": {"position": [0.1, 0.2, 0.3], "look_at": [1, 0.5, -0.7], "fov": 90, "resolution": [16, 16]},
+      "sampler": {"type": "independent"},
+      "materials": {"wall": {"type": "diffuse", "albedo": )" + std::to_string(kRho) + R"(}},
+      "shapes": [)" + quads + "]}");
+}
+
+double series(int from, int to) {
+    double s = 0;
+    for (int k = from; k <= to; ++k) s += kLe * std::pow(double(kRho), k);
+    return s;
+}
+
+Estimate estimate(const Scene& scene, const Integrator& integ, int spp, int depth, int runs) {
+    std::vector<bool> all(size_t(scene.camera.width() * scene.camera.height()), true);
+    BlockStats st = block_stats(scene, integ, spp, depth, runs, 1, all, 1000);
+    return Estimate{st.image_mean, st.image_se, runs};
+}
+
+}  // namespace
+
+TEST(ClosedBoxBidirectional, BdptGivesTheTruncatedNeumannSeries) {
+    auto scene = closed_box();
+    ASSERT_TRUE(scene);
+    BdptIntegrator bdpt;
+    for (int n : {0, 1, 2, 5}) {
+        Estimate e = estimate(*scene, bdpt, 8, n, 8);
+        expect_agrees(e, series(0, n), 0.004, "bdpt closed box depth " + std::to_string(n));
+        if (n > 0) {
+            EXPECT_GT(std::abs(e.mean - series(0, n + 1)), 6 * e.se) << "depth " << n;
+        }
+    }
+}
+
+TEST(ClosedBoxBidirectional, LightTracingGivesTheSeriesWithoutDirectEmission) {
+    auto scene = closed_box();
+    ASSERT_TRUE(scene);
+    LightTracerIntegrator light;
+    for (int n : {1, 2, 5}) {
+        Estimate e = estimate(*scene, light, 192, n, 16);
+        expect_agrees(e, series(1, n), 0.006, "light closed box depth " + std::to_string(n));
+        EXPECT_GT(std::abs(e.mean - series(1, n + 1)), 6 * e.se) << "depth " << n;
+    }
+    // Negative control: splats scaled by (1 + 1/W).
+    LightTracerIntegrator broken;
+    broken.test_hooks.splat_scale = 1 + 1.0f / float(scene->camera.width());
+    Estimate b = estimate(*scene, broken, 192, 2, 16);
+    EXPECT_GT(std::abs(b.mean - series(1, 2)), 4 * b.se) << "the mis-scaled splat must be rejected";
+}
