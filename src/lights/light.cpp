@@ -3,22 +3,6 @@
 
 namespace neumann {
 
-LightSample sample_Li(const Light& light, const Vec3f& ref_p, Vec2f u) {
-    return std::visit([&](const auto& l) { return l.sample_Li(ref_p, u); }, light);
-}
-
-float pdf_Li(const Light& light, const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f& n_light) {
-    return std::visit([&](const auto& l) { return l.pdf_Li(ref_p, wi, p_light, n_light); }, light);
-}
-
-Spectrum L_emitted(const Light& light, const Vec3f& n_light, const Vec3f& w) {
-    return std::visit([&](const auto& l) { return l.L_emitted(n_light, w); }, light);
-}
-
-Spectrum Le_infinite(const Light& light, const Vec3f& dir) {
-    return std::visit([&](const auto& l) { return l.Le_infinite(dir); }, light);
-}
-
 EmitSample sample_Le(const Light& light, Vec2f u_pos, Vec2f u_dir) {
     return std::visit([&](const auto& l) { return l.sample_Le(u_pos, u_dir); }, light);
 }

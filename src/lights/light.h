@@ -1,5 +1,5 @@
 // The closed set of lights as a std::variant, with free functions that dispatch to each type
-// (STYLE.md 4). World space, y up. Units: radiance for area and environment lights, W/sr for
+// (STYLE.md 4); the per-path-vertex ones are inline. World space, y up. Units: radiance for area and environment lights, W/sr for
 // point and spot, W/m^2 for directional (on a surface facing the light).
 #pragma once
 #include <variant>
@@ -15,17 +15,25 @@ namespace neumann {
 using Light = std::variant<PointLight, SpotLight, DirectionalLight, TriangleLight, SphereLight, EnvironmentLight>;
 
 /// A light sample seen from ref_p; radiance is not divided by pdf_w (0 = no sample; 1 for delta).
-LightSample sample_Li(const Light& light, const Vec3f& ref_p, Vec2f u);
+inline LightSample sample_Li(const Light& light, const Vec3f& ref_p, Vec2f u) {
+    return std::visit([&](const auto& l) { return l.sample_Li(ref_p, u); }, light);
+}
 /// Solid-angle density with which sample_Li from ref_p would pick direction wi hitting the light
 /// at p_light (normal n_light); used for MIS after BSDF sampling hit an emitter. Infinite lights
 /// read wi only. Delta lights return 0.
-float pdf_Li(const Light& light, const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f& n_light);
+inline float pdf_Li(const Light& light, const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f& n_light) {
+    return std::visit([&](const auto& l) { return l.pdf_Li(ref_p, wi, p_light, n_light); }, light);
+}
 /// Radiance leaving an area light at a point with normal n_light toward w (unit, away from the
 /// light); zero on the back unless two-sided, zero for non-area lights.
-Spectrum L_emitted(const Light& light, const Vec3f& n_light, const Vec3f& w);
+inline Spectrum L_emitted(const Light& light, const Vec3f& n_light, const Vec3f& w) {
+    return std::visit([&](const auto& l) { return l.L_emitted(n_light, w); }, light);
+}
 /// Radiance an environment light sends into the scene from direction dir (unit, pointing away from
 /// the scene); zero for other lights.
-Spectrum Le_infinite(const Light& light, const Vec3f& dir);
+inline Spectrum Le_infinite(const Light& light, const Vec3f& dir) {
+    return std::visit([&](const auto& l) { return l.Le_infinite(dir); }, light);
+}
 /// An emitted ray; Le is not divided by the pdfs (delta components have pdf 1).
 EmitSample sample_Le(const Light& light, Vec2f u_pos, Vec2f u_dir);
 /// Densities with which sample_Le would produce ray (origin on the light with normal n_light);

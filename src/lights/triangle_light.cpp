@@ -1,49 +1,9 @@
-// Triangle light sampling by area with the area-to-solid-angle Jacobian d^2 / |cos theta_light|.
+// Triangle light emission sampling (light paths); the per-vertex sample_Li/pdf_Li are inline in the header.
 #include "lights/triangle_light.h"
 #include "math/frame.h"
 #include "math/warps.h"
 
 namespace neumann {
-
-namespace {
-// Solid-angle density of an area-sampled point: 0 whenever the Jacobian is not a finite number
-// (a point seen exactly edge-on, a zero distance, a zero area).
-float area_to_solid_angle(float dist2, float abs_cos_light, float area) {
-    const float denom = abs_cos_light * area;
-    if (!(denom > 0) || !(dist2 > 0)) return 0;
-    const float pdf = dist2 / denom;
-    return std::isfinite(pdf) ? pdf : 0.0f;
-}
-}  // namespace
-
-LightSample TriangleLight::sample_Li(const Vec3f& ref_p, Vec2f u) const {
-    LightSample s;
-    if (!(area > 0)) return s;
-    const Vec3f p = point(square_to_triangle(u));
-    const Vec3f d = p - ref_p;
-    const float dist2 = length_squared(d);
-    if (!(dist2 > 0)) return s;
-    const float dist = std::sqrt(dist2);
-    const Vec3f wi = d / dist;
-    const float cos_light = -dot(wi, n);
-    s.pdf_w = area_to_solid_angle(dist2, std::abs(cos_light), area);
-    if (s.pdf_w == 0) return s;
-    s.wi = wi;
-    s.distance = dist;
-    s.p_light = p;
-    s.n_light = n;
-    s.radiance = (cos_light > 0 || two_sided) ? radiance : Spectrum{};
-    return s;
-}
-
-float TriangleLight::pdf_Li(const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f&) const {
-    if (!(area > 0)) return 0;
-    return area_to_solid_angle(distance_squared(ref_p, p_light), abs_dot(wi, n), area);
-}
-
-Spectrum TriangleLight::L_emitted(const Vec3f&, const Vec3f& w) const {
-    return (two_sided || dot(n, w) > 0) ? radiance : Spectrum{};
-}
 
 EmitSample TriangleLight::sample_Le(Vec2f u_pos, Vec2f u_dir) const {
     EmitSample e;

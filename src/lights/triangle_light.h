@@ -4,8 +4,18 @@
 #include <cstdint>
 #include "lights/light_sample.h"
 #include "math/bounds.h"
+#include "math/warps.h"
 
 namespace neumann {
+
+/// Solid-angle density of an area-sampled point: 0 whenever the Jacobian is not a finite number
+/// (a point seen exactly edge-on, a zero distance, a zero area).
+inline float area_to_solid_angle(float dist2, float abs_cos_light, float area) {
+    const float denom = abs_cos_light * area;
+    if (!(denom > 0) || !(dist2 > 0)) return 0;
+    const float pdf = dist2 / denom;
+    return std::isfinite(pdf) ? pdf : 0.0f;
+}
 
 struct TriangleLight {
     Vec3f p0, p1, p2;
@@ -20,12 +30,33 @@ struct TriangleLight {
 
     /// Uniform point by area; pdf_w = d^2 / (|cos theta_light| area). Points seen from behind a
     /// one-sided triangle keep their density but carry zero radiance.
-    LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const;
+    LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const {
+        LightSample s;
+        if (!(area > 0)) return s;
+        const Vec3f p = point(square_to_triangle(u));
+        const Vec3f d = p - ref_p;
+        const float dist2 = length_squared(d);
+        if (!(dist2 > 0)) return s;
+        const float dist = std::sqrt(dist2);
+        const Vec3f wi = d / dist;
+        const float cos_light = -dot(wi, n);
+        s.pdf_w = area_to_solid_angle(dist2, std::abs(cos_light), area);
+        if (s.pdf_w == 0) return s;
+        s.wi = wi;
+        s.distance = dist;
+        s.p_light = p;
+        s.n_light = n;
+        s.radiance = (cos_light > 0 || two_sided) ? radiance : Spectrum{};
+        return s;
+    }
     /// Density of sample_Li for a direction wi that hits the triangle at p_light. The triangle's own
     /// normal is used; n_light (the hit normal) only matters through its sign, which is ignored.
-    float pdf_Li(const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f& n_light) const;
+    float pdf_Li(const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f&) const {
+        if (!(area > 0)) return 0;
+        return area_to_solid_angle(distance_squared(ref_p, p_light), abs_dot(wi, n), area);
+    }
     /// Radiance leaving the triangle toward w; zero behind unless two-sided. Uses the triangle's n.
-    Spectrum L_emitted(const Vec3f& n_light, const Vec3f& w) const;
+    Spectrum L_emitted(const Vec3f&, const Vec3f& w) const { return (two_sided || dot(n, w) > 0) ? radiance : Spectrum{}; }
     Spectrum Le_infinite(const Vec3f&) const { return {}; }
     /// Uniform point, cosine-weighted direction about the emitting side (a random side if two-sided).
     EmitSample sample_Le(Vec2f u_pos, Vec2f u_dir) const;

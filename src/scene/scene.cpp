@@ -26,6 +26,9 @@ void Scene::finalize(AccelKind accel_kind) {
     if (!accel_) accel_ = build_accel(AccelKind::Bvh, input);
     accel_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bounds_ = accel_->bounds();
+    has_vertex_normals_ = false;
+    for (const Vec3f& n : normals)
+        if (n.x != 0 || n.y != 0 || n.z != 0) { has_vertex_normals_ = true; break; }
     for (const auto& s : spheres) {
         bounds_.extend(s.center - Vec3f(s.radius));
         bounds_.extend(s.center + Vec3f(s.radius));
@@ -63,14 +66,10 @@ bool intersect_sphere(const Sphere& s, const Ray& ray, float tmax, float& t_out)
     return true;
 }
 
-bool ray_is_finite(const Ray& r) {
-    return is_finite(r.o) && is_finite(r.d) && !std::isnan(r.tmax) && !std::isnan(r.tmin);
-}
-
 }  // namespace
 
 bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
-    if (!ray_is_finite(ray)) return false;
+    // The accelerator rejects NaN/Inf rays itself; spheres reject them through the discriminant.
     Hit h;
     bool found = accel_->intersect(ray, h);
     float tmax = found ? h.t : ray.tmax;
@@ -109,17 +108,19 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     Vec3f ng = cross(p1 - p0, p2 - p0);
     float ng_len = length(ng);
     hit.ng = ng_len > 0 ? ng / ng_len : Vec3f(0, 0, 1);
-    Vec3f ns = b0 * normals[idx[0]] + b1 * normals[idx[1]] + b2 * normals[idx[2]];
-    float ns_len2 = length_squared(ns);
-    if (ns_len2 > 1e-12f && std::isfinite(ns_len2)) {
-        ns = ns / std::sqrt(ns_len2);
-        if (dot(ns, hit.ng) < 0) ns = -ns;
-    } else {
-        ns = hit.ng;
+    Vec3f ns = hit.ng;
+    if (has_vertex_normals_) {
+        Vec3f n = b0 * normals[idx[0]] + b1 * normals[idx[1]] + b2 * normals[idx[2]];
+        float n_len2 = length_squared(n);
+        if (n_len2 > 1e-12f && std::isfinite(n_len2)) {
+            n = n / std::sqrt(n_len2);
+            ns = dot(n, hit.ng) < 0 ? -n : n;
+        }
     }
     hit.ns = ns;
-    hit.uv = b0 * uvs[idx[0]] + b1 * uvs[idx[1]] + b2 * uvs[idx[2]];
     hit.material = tri_material[h.prim];
+    // Texture coordinates only matter to textured materials.
+    hit.uv = materials[hit.material].albedo_texture >= 0 ? b0 * uvs[idx[0]] + b1 * uvs[idx[1]] + b2 * uvs[idx[2]] : Vec2f(0, 0);
     hit.light = tri_light[h.prim];
     hit.prim = h.prim;
     hit.shading = Frame(ns);
@@ -127,7 +128,6 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
 }
 
 bool Scene::occluded(const Ray& ray) const {
-    if (!ray_is_finite(ray)) return false;
     if (accel_->occluded(ray)) return true;
     for (const auto& s : spheres) {
         float t;

@@ -62,7 +62,7 @@ struct SurfaceHit {
     Vec3f p_error;      // conservative bound of the floating-point error in p (per axis)
     Vec3f ng;           // geometric normal: normalize((v1-v0) x (v2-v0)) / outward for spheres
     Vec3f ns;           // shading normal, in the hemisphere of ng
-    Vec2f uv;
+    Vec2f uv;           // texture coordinates; (0, 0) on untextured materials
     uint32_t material = 0;
     int32_t light = -1;  // emitter index or -1
     uint32_t prim = invalid_prim;  // triangle index, or triangle_count + sphere index
@@ -108,6 +108,7 @@ class Scene {
   private:
     std::unique_ptr<Accel> accel_;
     Bounds3f bounds_;
+    bool has_vertex_normals_ = false;  // false: shading normals are the geometric ones
 };
 
 /// Offsets p off the surface along ng (towards w) past its error bound, so that rays spawned there
