@@ -26,7 +26,12 @@ fi
 
 echo "== configuring and building ($build_dir, $jobs jobs)"
 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build_dir" -j "$jobs"
+# Rendering needs only the renderer; the tests need everything (tests, benchmarks).
+if [ "$mode" = render ]; then
+  cmake --build "$build_dir" -j "$jobs" --target neumann
+else
+  cmake --build "$build_dir" -j "$jobs"
+fi
 
 case "$mode" in
   render)

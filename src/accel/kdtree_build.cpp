@@ -18,9 +18,9 @@ namespace {
 // Cost model in units of one inner-node step. A leaf is tested a block of eight triangles at a
 // time, so its cost is k_block_cost per started block. A kD step is a dependent load and a
 // data-dependent branch, the block test eight lanes of straight-line AVX2, so a block costs less
-// than a step: 0.5 was the best of 0.5..6 on the bunny, dragon and Sponza rays (docs/accel.md).
+// than a step: 0.35 was the best of 0.25..6 on the bunny, dragon and Sponza rays (docs/accel.md).
 constexpr float k_traversal_cost = 1.0f;
-constexpr float k_block_cost = 0.5f;
+constexpr float k_block_cost = 0.35f;
 constexpr float k_empty_bonus = 0.8f;      // lambda of eq. 4: cutting off empty space is cheaper
 constexpr size_t k_parallel_build = 8192;  // subtrees at least this large are built as tasks
 constexpr size_t k_parallel_axes = 32768;  // nodes at least this large sweep/filter the 3 axes as tasks
