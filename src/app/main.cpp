@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 
 #include "app/render_command.h"
@@ -12,10 +13,24 @@
 namespace {
 
 std::atomic<bool> g_cancel{false};
+std::atomic<int64_t> g_first_sigint_ns{0};
+
+int64_t monotonic_ns() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);  // async-signal-safe
+    return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
 
 extern "C" void on_sigint(int) {
-    // A second Ctrl-C aborts at once; the first finishes the current pass and writes the image.
-    if (g_cancel.exchange(true)) std::_Exit(130);
+    // The first Ctrl-C finishes the current pass and writes the image. A second one, pressed at
+    // least half a second later, quits at once; copies of the first signal that arrive together
+    // (timeout(1) signals both the command and its process group) do not count as a second press.
+    const int64_t now = monotonic_ns();
+    if (!g_cancel.exchange(true)) {
+        g_first_sigint_ns.store(now);
+        return;
+    }
+    if (now - g_first_sigint_ns.load() > 500000000) std::_Exit(130);
 }
 
 }  // namespace
