@@ -90,23 +90,7 @@ TEST(ClosedBox, NeumannSeriesTruncatedAtMaxDepth) {
     // Inside a closed box whose walls emit Le and reflect rho everywhere, radiance is
     // Le * sum_{k=0..n} rho^k for max depth n (TESTING.md C1); catches depth off-by-one and RR bias.
     const float Le = 0.5f, rho = 0.6f;
-    std::string quads;
-    const float c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
-    const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 5, 6, 2}};
-    for (int f = 0; f < 6; ++f) {
-        quads += std::string(f ? "," : "") + R"({"type": "quad", "material": "wall", "emission": )" + std::to_string(Le) +
-                 R"(, "two_sided": true, "vertices": [)";
-        for (int k = 0; k < 4; ++k) {
-            const float* p = c[faces[f][k]];
-            quads += (k ? "," : "") + std::string("[") + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "]";
-        }
-        quads += "]}";
-    }
-    auto scene = scene_from_json(R"({
-      "camera": {"position": [0.1, 0.2, 0.3], "look_at": [1, 0.5, -0.7], "fov": 90, "resolution": [16, 16]},
-      "sampler": {"type": "independent"},
-      "materials": {"wall": {"type": "diffuse", "albedo": )" + std::to_string(rho) + R"(}},
-      "shapes": [)" + quads + "]}");
+    auto scene = scene_from_json(closed_emitting_box_json(Le, rho));
     ASSERT_TRUE(scene);
     for (int n : {0, 1, 2, 5}) {
         double expected = Le * (1 - std::pow(double(rho), n + 1)) / (1 - rho);

@@ -11,23 +11,7 @@ namespace {
 const float kLe = 0.5f, kRho = 0.6f;
 
 std::unique_ptr<Scene> closed_box() {
-    std::string quads;
-    const float c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
-    const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 5, 6, 2}};
-    for (int f = 0; f < 6; ++f) {
-        quads += std::string(f ? "," : "") + R"({"type": "quad", "material": "wall", "emission": )" + std::to_string(kLe) +
-                 R"(, "two_sided": true, "vertices": [)";
-        for (int k = 0; k < 4; ++k) {
-            const float* p = c[faces[f][k]];
-            quads += (k ? "," : "") + std::string("[") + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "]";
-        }
-        quads += "]}";
-    }
-    return scene_from_json(R"({
-      "camera": {"position": [0.1, 0.2, 0.3], "look_at": [1, 0.5, -0.7], "fov": 90, "resolution": [16, 16]},
-      "sampler": {"type": "independent"},
-      "materials": {"wall": {"type": "diffuse", "albedo": )" + std::to_string(kRho) + R"(}},
-      "shapes": [)" + quads + "]}");
+    return scene_from_json(closed_emitting_box_json(kLe, kRho));
 }
 
 double series(int from, int to) {

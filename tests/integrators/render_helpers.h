@@ -69,6 +69,28 @@ inline Estimate region_estimate(const Scene& scene, const std::string& integrato
     return e;
 }
 
+/// A closed cube [-1, 1]^3 whose six walls emit Le (both sides) and reflect rho, seen from inside:
+/// radiance Le * sum_{k=0..n} rho^k everywhere at max depth n (TESTING.md C1).
+inline std::string closed_emitting_box_json(float Le, float rho) {
+    std::string quads;
+    const float c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};
+    const int faces[6][4] = {{0, 1, 2, 3}, {4, 7, 6, 5}, {0, 4, 5, 1}, {3, 2, 6, 7}, {0, 3, 7, 4}, {1, 5, 6, 2}};
+    for (int f = 0; f < 6; ++f) {
+        quads += std::string(f ? "," : "") + R"({"type": "quad", "material": "wall", "emission": )" + std::to_string(Le) +
+                 R"(, "two_sided": true, "vertices": [)";
+        for (int k = 0; k < 4; ++k) {
+            const float* p = c[faces[f][k]];
+            quads += (k ? "," : "") + std::string("[") + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," + std::to_string(p[2]) + "]";
+        }
+        quads += "]}";
+    }
+    return R"({
+      "camera": {"position": [0.1, 0.2, 0.3], "look_at": [1, 0.5, -0.7], "fov": 90, "resolution": [16, 16]},
+      "sampler": {"type": "independent"},
+      "materials": {"wall": {"type": "diffuse", "albedo": )" + std::to_string(rho) + R"(}},
+      "shapes": [)" + quads + "]}";
+}
+
 /// |mean - expected| <= 3 SE, and SE small enough (relative) that a real error cannot hide in noise.
 inline void expect_agrees(const Estimate& e, double expected, double max_relative_se, const std::string& what) {
     EXPECT_LE(std::abs(e.mean - expected), 3 * e.se + 1e-6 * std::abs(expected))
