@@ -97,7 +97,7 @@ inline BlockStats block_stats(const Scene& scene, const Integrator& integ, int s
     for (int k = 0; k < runs; ++k) {
         RenderOptions opt;
         opt.spp = spp;
-        opt.seed = seed_base + uint64_t(k);
+        opt.seed = stat::test_seed(seed_base) + uint64_t(k);
         opt.max_depth = max_depth;
         RenderResult r = integ.render(scene, opt);
         EXPECT_EQ(r.invalid_samples, 0u);

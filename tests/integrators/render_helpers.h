@@ -11,6 +11,7 @@
 #include "core/parallel.h"
 #include "integrators/integrator.h"
 #include "scene/scene_loader.h"
+#include "stat/seed.h"
 
 namespace neumann::test {
 
@@ -44,7 +45,7 @@ inline Estimate region_estimate(const Scene& scene, const std::string& integrato
                                 uint64_t seed_base = 1000) {
     std::vector<double> means;
     for (int k = 0; k < runs; ++k) {
-        RenderResult r = render(scene, integrator, spp, seed_base + uint64_t(k), max_depth);
+        RenderResult r = render(scene, integrator, spp, stat::test_seed(seed_base) + uint64_t(k), max_depth);
         EXPECT_EQ(r.invalid_samples, 0u);
         double sum = 0;
         size_t n = 0;
