@@ -31,32 +31,23 @@ namespace {
 
 inline uint32_t hash32(uint64_t a, uint64_t b, uint64_t c) { return uint32_t(hash_combine(hash_combine(a, b), c) >> 16); }
 
-// A pseudo-random permutation of [0, n) evaluated at i: an invertible hash on the enclosing power
-// of two, repeated until the value falls inside [0, n) (cycle walking keeps it a bijection).
-inline uint32_t permute(uint32_t i, uint32_t n, uint32_t key) {
+// A pseudo-random permutation of [0, n) evaluated at i: a keyed bijection on the enclosing power
+// of two (rounds of key xor, odd multiplication and xorshift, each invertible on k bits), repeated
+// until the value falls inside [0, n) (cycle walking keeps it a bijection). Four rounds with
+// independent 16-bit round keys: fewer rounds left neighbouring dimensions visibly correlated.
+inline uint32_t permute(uint32_t i, uint32_t n, uint64_t key) {
     if (n <= 1) return 0;
-    uint32_t w = n - 1;
-    w |= w >> 1; w |= w >> 2; w |= w >> 4; w |= w >> 8; w |= w >> 16;
+    const int bits = 32 - __builtin_clz(n - 1);
+    const uint32_t mask = bits >= 32 ? ~0u : (1u << bits) - 1;
+    const int shift = (bits + 1) / 2;
     do {
-        // Each step is a bijection on the low bits selected by w.
-        i ^= key;
-        i *= 0xe170893du;
-        i ^= key >> 16;
-        i ^= (i & w) >> 4;
-        i ^= key >> 8;
-        i *= 0x0929eb3fu;
-        i ^= key >> 23;
-        i ^= (i & w) >> 1;
-        i *= 1 | key >> 27;
-        i *= 0x6935fa69u;
-        i ^= (i & w) >> 11;
-        i *= 0x74dcb303u;
-        i ^= (i & w) >> 2;
-        i *= 0x9e501cc3u;
-        i ^= (i & w) >> 2;
-        i *= 0xc860a3dfu;
-        i &= w;
-        i ^= i >> 5;
+        for (int r = 0; r < 4; ++r) {
+            i ^= uint32_t(key >> (16 * r)) & mask;
+            i = (i * 0x9e3779b1u) & mask;
+            i ^= i >> shift;
+            i = (i * 0x85ebca6bu) & mask;
+            i ^= i >> (shift > 1 ? shift - 1 : 1);
+        }
     } while (i >= n);
     return i;
 }
@@ -97,7 +88,7 @@ Vec2f Sampler::independent_pixel_2d() const {
 float Sampler::stratified_1d(int dim) const {
     // Sample indices beyond spp start new passes, each with its own stratum order.
     const uint32_t pass = uint32_t(index_) / uint32_t(spp_), i = uint32_t(index_) % uint32_t(spp_);
-    const uint32_t stratum = permute(i, uint32_t(spp_), hash32(seed_, pixel_key(), (uint64_t(dim) << 32) | pass));
+    const uint32_t stratum = permute(i, uint32_t(spp_), hash_combine(pixel_hash_, (uint64_t(dim) << 32) | pass));
     const float jitter = to_unit_float(hash32(seed_ ^ 0x6a69747465720001ull, pixel_key(), (uint64_t(dim) << 32) | uint32_t(index_)));
     return std::min(one_minus_epsilon, (float(stratum) + jitter) / float(spp_));
 }
@@ -106,7 +97,7 @@ Vec2f Sampler::stratified_2d(int dim) const {
     int nx, ny;
     strata_shape(spp_, nx, ny);
     const uint32_t pass = uint32_t(index_) / uint32_t(spp_), i = uint32_t(index_) % uint32_t(spp_);
-    const uint32_t stratum = permute(i, uint32_t(spp_), hash32(seed_, pixel_key(), (uint64_t(dim) << 32) | pass));
+    const uint32_t stratum = permute(i, uint32_t(spp_), hash_combine(pixel_hash_, (uint64_t(dim) << 32) | pass));
     const uint64_t jkey = (uint64_t(dim) << 32) | uint32_t(index_);
     const float jx = to_unit_float(hash32(seed_ ^ 0x6a69747465720002ull, pixel_key(), jkey));
     const float jy = to_unit_float(hash32(seed_ ^ 0x6a69747465720003ull, pixel_key(), jkey));

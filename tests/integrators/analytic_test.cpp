@@ -39,7 +39,7 @@ TEST(Furnace, DiffuseSphereShowsItsAlbedo) {
     for (float albedo : {0.5f, 0.8f}) {
         auto scene = scene_from_json(furnace_scene(R"({"type": "diffuse", "albedo": )" + std::to_string(albedo) + "}"));
         ASSERT_TRUE(scene);
-        Estimate on = region_estimate(*scene, "path", 8, 16, 8, [](int x, int y) { return on_sphere(x, y, 32); });
+        Estimate on = region_estimate(*scene, "path", 8, 16, 16, [](int x, int y) { return on_sphere(x, y, 32); });
         expect_agrees(on, albedo, 0.004, "diffuse sphere");
         Estimate off = region_estimate(*scene, "path", 2, 16, 4, [](int x, int y) { return off_sphere(x, y, 32); });
         EXPECT_NEAR(off.mean, 1.0, 1e-6) << "background must be exactly the environment";
@@ -52,7 +52,7 @@ TEST(Furnace, SmoothGlassAndMirrorAreLossless) {
     for (const char* m : {R"({"type": "dielectric", "ior": 1.5})", R"({"type": "mirror"})"}) {
         auto scene = scene_from_json(furnace_scene(m));
         ASSERT_TRUE(scene);
-        Estimate on = region_estimate(*scene, "path", 8, 64, 6, [](int x, int y) { return on_sphere(x, y, 32); });
+        Estimate on = region_estimate(*scene, "path", 8, 64, 12, [](int x, int y) { return on_sphere(x, y, 32); });
         expect_agrees(on, 1.0, 0.004, m);
     }
 }
@@ -94,7 +94,7 @@ TEST(ClosedBox, NeumannSeriesTruncatedAtMaxDepth) {
     ASSERT_TRUE(scene);
     for (int n : {0, 1, 2, 5}) {
         double expected = Le * (1 - std::pow(double(rho), n + 1)) / (1 - rho);
-        Estimate e = region_estimate(*scene, "path", 16, n, 8, [](int, int) { return true; });
+        Estimate e = region_estimate(*scene, "path", 16, n, 16, [](int, int) { return true; });
         expect_agrees(e, expected, 0.004, "closed box depth " + std::to_string(n));
         // The neighbouring depths differ by Le rho^(n+1) >= 0.1 * expected: a test at this SE tells them apart.
         EXPECT_GT(std::abs(e.mean - Le * (1 - std::pow(double(rho), n + 2)) / (1 - rho)), 6 * e.se) << "depth " << n;
@@ -138,7 +138,7 @@ TEST(DirectLighting, DiffusePlaneUnderLargeSquareEmitter) {
       ]
     })");
     ASSERT_TRUE(scene);
-    Estimate e = region_estimate(*scene, "path", 64, 1, 8, [](int, int) { return true; });
+    Estimate e = region_estimate(*scene, "path", 64, 1, 16, [](int, int) { return true; });
     expect_agrees(e, expected, 0.004, "square emitter");
 }
 
