@@ -86,7 +86,9 @@ bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const BlockTest& te
                 } else if (tp_hi < tmin && tp != 0.0f) {
                     cur = far;  // before the cell (tp == 0: the origin lies on the plane, see both sides)
                 } else {
-                    stack[sp++] = {far, tp_lo > tmin ? tp_lo : tmin, tmax};  // NaN -> tmin
+                    // The far cell is only worth a stack entry while it may hold a closer hit.
+                    const float far_tmin = tp_lo > tmin ? tp_lo : tmin;  // NaN -> tmin
+                    if (far_tmin <= best) stack[sp++] = {far, far_tmin, tmax};
                     cur = near;
                     tmax = tp_hi < tmax ? tp_hi : tmax;
                 }
