@@ -11,6 +11,7 @@
 #include <vector>
 #include "accel/accel.h"
 #include "core/diagnostics.h"
+#include "geometry/uv_sphere.h"
 #include "core/parallel.h"
 #include "math/frame.h"
 #include "math/rng.h"
@@ -102,29 +103,11 @@ Options parse_args(int argc, char** argv) {
 
 /// A bumpy closed sphere of about n triangles, for the scaling curves beyond the scanned meshes.
 TriangleMesh generated_mesh(long n) {
-    TriangleMesh m;
     const int rings = std::max(4, int(std::sqrt(double(n) / 4)));
     const int segments = std::max(8, int(double(n) / (2.0 * rings)));
-    auto radius = [](float th, float ph) { return 1 + 0.08f * std::sin(9 * th) * std::cos(7 * ph) + 0.03f * std::sin(31 * th + 17 * ph); };
-    m.positions.push_back({0, 1, 0});
-    for (int i = 1; i < rings; ++i) {
-        const float th = pi * float(i) / float(rings);
-        for (int j = 0; j < segments; ++j) {
-            const float ph = two_pi * float(j) / float(segments), r = radius(th, ph);
-            m.positions.push_back({r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph)});
-        }
-    }
-    m.positions.push_back({0, -1, 0});
-    const uint32_t south = uint32_t(m.positions.size() - 1);
-    auto ring = [&](int i, int j) { return uint32_t(1 + (i - 1) * segments + (j % segments)); };
-    for (int j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j + 1), ring(1, j)});
-    for (int i = 1; i < rings - 1; ++i)
-        for (int j = 0; j < segments; ++j) {
-            m.indices.insert(m.indices.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j)});
-            m.indices.insert(m.indices.end(), {ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)});
-        }
-    for (int j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {south, ring(rings - 1, j), ring(rings - 1, j + 1)});
-    return m;
+    return make_uv_sphere(rings, segments, [](float th, float ph) {
+        return 1 + 0.08f * std::sin(9 * th) * std::cos(7 * ph) + 0.03f * std::sin(31 * th + 17 * ph);
+    });
 }
 
 // --- ray sets ---------------------------------------------------------------------------------

@@ -18,6 +18,22 @@ struct LightSample {
     bool is_delta = false; // pdf_w is a convention, not a density (point, spot, directional)
 };
 
+/// The geometric part of a sample of a light at a single point (point and spot lights): direction,
+/// distance and the delta convention; the caller sets radiance = intensity toward -wi / distance^2.
+/// pdf_w stays 0 (no sample) when ref_p coincides with the light or lies at infinity.
+inline LightSample sample_toward_point(const Vec3f& position, const Vec3f& ref_p) {
+    LightSample s;
+    const Vec3f d = position - ref_p;
+    const float dist2 = length_squared(d);
+    if (!(dist2 > 0) || !std::isfinite(dist2)) return s;
+    s.distance = std::sqrt(dist2);
+    s.wi = d / s.distance;
+    s.pdf_w = 1;
+    s.p_light = position;
+    s.is_delta = true;
+    return s;
+}
+
 /// A ray leaving a light, as light tracing, photon mapping and BDPT start their paths.
 struct EmitSample {
     Ray ray;               // unit direction, tmin 0

@@ -5,17 +5,8 @@
 namespace neumann {
 
 LightSample PointLight::sample_Li(const Vec3f& ref_p, Vec2f) const {
-    LightSample s;
-    const Vec3f d = position - ref_p;
-    const float dist2 = length_squared(d);
-    if (!(dist2 > 0) || !std::isfinite(dist2)) return s;
-    const float dist = std::sqrt(dist2);
-    s.wi = d / dist;
-    s.distance = dist;
-    s.radiance = intensity / dist2;  // inverse-square law
-    s.pdf_w = 1;
-    s.p_light = position;
-    s.is_delta = true;
+    LightSample s = sample_toward_point(position, ref_p);
+    if (s.pdf_w > 0) s.radiance = intensity / sqr(s.distance);  // inverse-square law
     return s;
 }
 

@@ -13,17 +13,8 @@ float SpotLight::falloff(float cos_theta) const {
 }
 
 LightSample SpotLight::sample_Li(const Vec3f& ref_p, Vec2f) const {
-    LightSample s;
-    const Vec3f d = position - ref_p;
-    const float dist2 = length_squared(d);
-    if (!(dist2 > 0) || !std::isfinite(dist2)) return s;
-    const float dist = std::sqrt(dist2);
-    s.wi = d / dist;
-    s.distance = dist;
-    s.radiance = intensity * (falloff(dot(-s.wi, direction)) / dist2);
-    s.pdf_w = 1;
-    s.p_light = position;
-    s.is_delta = true;
+    LightSample s = sample_toward_point(position, ref_p);
+    if (s.pdf_w > 0) s.radiance = intensity * (falloff(dot(-s.wi, direction)) / sqr(s.distance));
     return s;
 }
 

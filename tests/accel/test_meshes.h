@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 #include "accel/accel.h"
+#include "geometry/uv_sphere.h"
 #include "math/rng.h"
 
 namespace neumann::test {
@@ -91,26 +92,8 @@ inline Mesh icosphere(int subdivisions, float r = 1, Vec3f c = {}) {
 
 /// Closed UV sphere: long thin triangles near the poles, fans meeting at one vertex.
 inline Mesh uv_sphere(int rings, int segments, float r = 1) {
-    Mesh m{"uvsphere"};
-    m.positions.push_back({0, r, 0});
-    for (int i = 1; i < rings; ++i) {
-        const float th = pi * float(i) / float(rings);
-        for (int j = 0; j < segments; ++j) {
-            const float ph = two_pi * float(j) / float(segments);
-            m.positions.push_back({r * std::sin(th) * std::cos(ph), r * std::cos(th), r * std::sin(th) * std::sin(ph)});
-        }
-    }
-    m.positions.push_back({0, -r, 0});
-    const uint32_t south = uint32_t(m.positions.size() - 1);
-    auto ring = [&](int i, int j) { return uint32_t(1 + (i - 1) * segments + (j % segments)); };
-    for (int j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j + 1), ring(1, j)});
-    for (int i = 1; i < rings - 1; ++i)
-        for (int j = 0; j < segments; ++j) {
-            m.indices.insert(m.indices.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j)});
-            m.indices.insert(m.indices.end(), {ring(i, j + 1), ring(i + 1, j + 1), ring(i + 1, j)});
-        }
-    for (int j = 0; j < segments; ++j) m.indices.insert(m.indices.end(), {south, ring(rings - 1, j), ring(rings - 1, j + 1)});
-    return m;
+    TriangleMesh t = make_uv_sphere(rings, segments, [r](float, float) { return r; });
+    return Mesh{"uvsphere", std::move(t.positions), std::move(t.indices)};
 }
 
 /// Staircase of axis-aligned steps (treads and risers as quads): many coplanar and
