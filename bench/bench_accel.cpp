@@ -237,12 +237,24 @@ double trace(const Accel& a, const std::vector<Ray>& rays, bool any_hit, int rep
     return best;
 }
 
-size_t count_mismatches(const Result& ref, const Result& r) {
+/// Counts the rays whose hit differs from the reference's; the first few are printed to stderr
+/// (with the ray in hexadecimal floats, so it can be replayed exactly).
+size_t count_mismatches(const Result& ref, const Result& r, const std::vector<Ray>& rays, const std::string& what) {
+    constexpr size_t k_printed = 3;
     size_t bad = 0;
     for (size_t i = 0; i < ref.t.size(); ++i) {
         const bool ha = ref.t[i] != infinity, hb = r.t[i] != infinity;
-        if (ha != hb) { ++bad; continue; }
-        if (ha && ref.prim[i] != r.prim[i] && std::abs(ref.t[i] - r.t[i]) > 1e-4f * std::abs(ref.t[i])) ++bad;
+        const bool differs = ha != hb || (ha && ref.prim[i] != r.prim[i] &&
+                                          std::abs(ref.t[i] - r.t[i]) > 1e-4f * std::abs(ref.t[i]));
+        if (!differs) continue;
+        if (bad++ < k_printed) {
+            const Ray& ray = rays[i];
+            std::fprintf(stderr,
+                         "mismatch %s ray %zu o=(%a,%a,%a) d=(%a,%a,%a) tmin=%a tmax=%a: "
+                         "reference t=%g prim=%u, this t=%g prim=%u\n",
+                         what.c_str(), i, ray.o.x, ray.o.y, ray.o.z, ray.d.x, ray.d.y, ray.d.z, ray.tmin, ray.tmax,
+                         double(ref.t[i]), ref.prim[i], double(r.t[i]), r.prim[i]);
+        }
     }
     return bad;
 }
@@ -336,7 +348,7 @@ int main(int argc, char** argv) {
                     }
                 }
             } else {
-                reports[k].mismatches += count_mismatches(ref, res);
+                reports[k].mismatches += count_mismatches(ref, res, rays, set_name + " " + reports[k].name);
             }
         }
     }

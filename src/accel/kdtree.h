@@ -28,10 +28,15 @@ static_assert(sizeof(KdNode) == 8);
 inline constexpr int k_kd_stack = 128;  // the build caps depth below this
 
 // Leaves hold their triangles as the BVH's SoA blocks of eight (tri_block.h), copied per leaf in
-// traversal order, so a leaf is one or two AVX2 passes of the same watertight kernel.
+// traversal order, so a leaf is a few AVX2 passes of the same watertight kernel. Each block has
+// the bounding box of its triangles: a leaf orders its triangles into spatially coherent blocks,
+// and traversal skips the blocks whose box the ray misses inside the cell.
 struct KdTree {
     std::vector<KdNode> nodes;
     std::vector<TriBlock8> blocks;
+    // Box of block b: (lo[a][b], hi[a][b]) per axis, stored as flat arrays so the AVX2 kernel
+    // loads eight consecutive blocks' boxes at once; padded with k_block_width empty boxes.
+    std::vector<float> box_lo[3], box_hi[3];
     Bounds3f bounds;
     int depth = 0;
 };

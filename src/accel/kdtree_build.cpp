@@ -16,11 +16,12 @@ namespace neumann::detail {
 namespace {
 
 // Cost model in units of one inner-node step. A leaf is tested a block of eight triangles at a
-// time, so its cost is k_block_cost per started block. A kD step is a dependent load and a
-// data-dependent branch, the block test eight lanes of straight-line AVX2, so a block costs less
-// than a step: 0.35 was the best of 0.25..6 on the bunny, dragon and Sponza rays (docs/accel.md).
+// time, so its cost is k_block_cost per started block. Traversal first tests the blocks' boxes
+// (eight per AVX2 pass) and runs the triangle test only on the blocks the ray enters, so a block
+// costs about a tenth of a kD step (a dependent load and a data-dependent branch): 0.08 was the
+// best of 0.05..0.35 on the bunny, dragon and Sponza rays (docs/accel.md).
 constexpr float k_traversal_cost = 1.0f;
-constexpr float k_block_cost = 0.35f;
+constexpr float k_block_cost = 0.08f;
 constexpr float k_empty_bonus = 0.8f;      // lambda of eq. 4: cutting off empty space is cheaper
 constexpr size_t k_parallel_build = 8192;  // subtrees at least this large are built as tasks
 constexpr size_t k_parallel_axes = 32768;  // nodes at least this large sweep/filter the 3 axes as tasks
@@ -223,12 +224,40 @@ struct FlattenStats {
     size_t leaves = 0;
 };
 
+/// Orders a leaf's triangles so that each run of eight is spatially coherent: median splits of the
+/// centroids along their widest axis, at multiples of eight so every block but the last is full.
+void order_for_blocks(const TriangleInput& in, uint32_t* prims, size_t n) {
+    if (n <= size_t(k_block_width)) return;
+    Bounds3f c;
+    for (size_t i = 0; i < n; ++i) c.extend(tri_bounds(in, prims[i]).center());
+    const int axis = c.max_extent();
+    const size_t blocks = (n + k_block_width - 1) / k_block_width;
+    const size_t mid = (blocks + 1) / 2 * k_block_width;
+    // Ties broken by triangle index: the order, and so the tree, does not depend on the library's sort.
+    std::nth_element(prims, prims + mid, prims + n, [&](uint32_t a, uint32_t b) {
+        const float ca = tri_bounds(in, a).center()[axis], cb = tri_bounds(in, b).center()[axis];
+        return ca < cb || (ca == cb && a < b);
+    });
+    order_for_blocks(in, prims, mid);
+    order_for_blocks(in, prims + mid, n - mid);
+}
+
 void flatten(const Node& n, const TriangleInput& in, KdTree& out, double root_area, FlattenStats& st) {
     const uint32_t index = uint32_t(out.nodes.size());
     out.nodes.push_back({});
     const double rel = sah_relative(n.voxel.surface_area(), root_area);
     if (n.axis < 0) {
-        const uint32_t first = n.prims.empty() ? 0 : append_blocks(out.blocks, in, n.prims.data(), n.prims.size());
+        std::vector<uint32_t> prims = n.prims;
+        order_for_blocks(in, prims.data(), prims.size());
+        const uint32_t first = prims.empty() ? 0 : append_blocks(out.blocks, in, prims.data(), prims.size());
+        for (size_t base = 0; base < prims.size(); base += k_block_width) {
+            Bounds3f box;
+            for (size_t i = base; i < std::min(prims.size(), base + k_block_width); ++i) box.extend(tri_bounds(in, prims[i]));
+            for (int a = 0; a < 3; ++a) {
+                out.box_lo[a].push_back(box.lo[a]);
+                out.box_hi[a].push_back(box.hi[a]);
+            }
+        }
         out.nodes[index].first = first;
         out.nodes[index].bits = (uint32_t(blocks_for(n.prims.size())) << 2) | 3u;
         st.sah += rel * double(n.prims.size());
@@ -275,12 +304,19 @@ class KdAccel final : public Accel {
         }
         kd_.nodes.shrink_to_fit();
         kd_.blocks.shrink_to_fit();
+        for (int a = 0; a < 3; ++a) {  // padding for the eight-wide loads past a leaf's last block
+            kd_.box_lo[a].resize(kd_.blocks.size() + k_block_width, infinity);
+            kd_.box_hi[a].resize(kd_.blocks.size() + k_block_width, -infinity);
+            kd_.box_lo[a].shrink_to_fit();
+            kd_.box_hi[a].shrink_to_fit();
+        }
         const bool avx2 = simd_level() == SimdLevel::Avx2;
         intersect_ = avx2 ? &kd_intersect_avx2 : &kd_intersect_scalar;
         occluded_ = avx2 ? &kd_occluded_avx2 : &kd_occluded_scalar;
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         stats_.node_count = kd_.nodes.size();
-        stats_.bytes = kd_.nodes.size() * sizeof(KdNode) + kd_.blocks.size() * sizeof(TriBlock8);
+        stats_.bytes = kd_.nodes.size() * sizeof(KdNode) + kd_.blocks.size() * sizeof(TriBlock8) +
+                       6 * kd_.box_lo[0].size() * sizeof(float);
         stats_.max_depth = kd_.depth;
     }
 

@@ -1,8 +1,8 @@
 // Front-to-back kD-tree traversal (Havran's recursive scheme made iterative, as in pbrt-v3 4.5.3):
 // descend towards the near child, keep the far child with its [tmin, tmax] on a fixed-size stack,
-// stop when the closest hit lies before the next cell's entry. Leaves are runs of TriBlock8; the
-// block test is a parameter, so the same loop serves the scalar kernel (kdtree_traverse.cpp) and
-// the AVX2 kernel (kdtree_traverse_avx2.cpp), picked at run time.
+// stop when the closest hit lies before the next cell's entry. Leaves are runs of TriBlock8 with a
+// box per block; the leaf test is a parameter, so the same loop serves the scalar kernel
+// (kdtree_traverse.cpp) and the AVX2 kernel (kdtree_traverse_avx2.cpp), picked at run time.
 #pragma once
 #include "accel/kdtree.h"
 
@@ -12,11 +12,27 @@ namespace neumann::detail {
 // the triangle test would still hit; both children are visited in the uncertain band.
 inline constexpr float k_kd_widen = 0x1p-20f;
 
-/// test_blocks(first, count, best, hit): tests blocks [first, first + count) for t in
-/// [ray.tmin, best], narrowing best and filling hit on a closer hit (closest hit), or returning at
-/// the first hit (any hit).
-template <bool AnyHit, class BlockTest>
-bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const BlockTest& test_blocks) {
+// Block boxes are culled as the BVH culls its boxes (Ize 2013): the far distance is widened by
+// 1 + 2 gamma(3), which covers the rounding of (p - o) / d.
+inline constexpr float k_kd_box_scale = 1 + 2 * gamma_bound(3);
+// The triangle test rounds t as well, so the closest hit so far is widened by a few ulps before it
+// culls a box: a triangle whose computed t equals an inclusive tmax is still reached.
+inline constexpr float k_kd_best_slack = 0x1p-17f;
+
+/// The far end of the ray segment a leaf's block boxes are tested against: the cell's exit, or
+/// the closest hit so far if that comes first.
+inline float kd_box_tfar(float cell_tmax, float best) {
+    const float b = best + std::abs(best) * k_kd_best_slack;
+    return cell_tmax < b ? cell_tmax : b;
+}
+
+/// test_leaf(first, count, cell_tmin, cell_tmax, best, hit): tests the leaf's blocks
+/// [first, first + count) whose boxes the ray enters inside the cell [cell_tmin, cell_tmax],
+/// for t in [ray.tmin, best]; narrows best and fills hit on a closer hit (closest hit), or
+/// returns true at the first hit (any hit). Hits outside the cell are accepted: they are as valid
+/// as the ones inside.
+template <bool AnyHit, class LeafTest>
+bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const LeafTest& test_leaf) {
     if (!ray_is_traceable(ray) || kd.nodes.empty()) return false;
     const float o[3] = {ray.o.x, ray.o.y, ray.o.z}, d[3] = {ray.d.x, ray.d.y, ray.d.z};
     // 1 / +-0 = +-inf: a plane parallel to the ray then lies at +-inf (NaN when the origin lies in
@@ -95,7 +111,7 @@ bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const BlockTest& te
             }
             n = nodes[cur];
         }
-        if (n.count() != 0 && test_blocks(n.first, n.count(), best, hit)) {
+        if (n.count() != 0 && test_leaf(n.first, n.count(), tmin, tmax, best, hit)) {
             if constexpr (AnyHit) return true;
             found = true;
         }

@@ -64,12 +64,35 @@ inline bool intersect_block_avx2(const TriBlock8& b, const RayShear8& r, float t
     const __m256 tt = _mm256_add_ps(_mm256_add_ps(nc8(_mm256_mul_ps(u, _mm256_mul_ps(r.sz, az))),
                                                   nc8(_mm256_mul_ps(v, _mm256_mul_ps(r.sz, bz)))),
                                     nc8(_mm256_mul_ps(w, _mm256_mul_ps(r.sz, cz))));
-    const __m256 inv_det = _mm256_div_ps(_mm256_set1_ps(1.0f), det);
-    const __m256 t = _mm256_mul_ps(tt, inv_det);
+    const __m256 t = _mm256_div_ps(tt, det);  // a division, see intersect_triangle()
     ok = _mm256_and_ps(ok, _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(tmin), _CMP_GE_OQ),
                                          _mm256_cmp_ps(t, _mm256_set1_ps(tmax), _CMP_LE_OQ)));
-    const int mask = _mm256_movemask_ps(ok);
+    ok = _mm256_and_ps(ok, _mm256_cmp_ps(t, zero, _CMP_GT_OQ));
+    int mask = _mm256_movemask_ps(ok);
     if (mask == 0) return false;
+    {
+        // t must be certainly positive: triangle_t_error_scaled(), operation for operation.
+        const __m256 sign = _mm256_set1_ps(-0.0f);
+        const auto abs8 = [&](__m256 x) { return _mm256_andnot_ps(sign, x); };
+        const auto max3 = [&](__m256 x, __m256 y, __m256 z) {
+            return _mm256_max_ps(_mm256_max_ps(abs8(x), abs8(y)), abs8(z));
+        };
+        const auto mul = [](__m256 x, __m256 y) { return nc8(_mm256_mul_ps(x, y)); };
+        const __m256 max_x = max3(ax, bx, cx), max_y = max3(ay, by, cy), max_z = max3(az, bz, cz);
+        const __m256 max_zs = max3(_mm256_mul_ps(r.sz, az), _mm256_mul_ps(r.sz, bz), _mm256_mul_ps(r.sz, cz));
+        const __m256 max_e = max3(u, v, w);
+        const __m256 g2 = _mm256_set1_ps(gamma_bound(2)), g3 = _mm256_set1_ps(gamma_bound(3)),
+                     g5 = _mm256_set1_ps(gamma_bound(5)), two = _mm256_set1_ps(2.0f);
+        const __m256 zx = mul(abs8(r.sx), max_z), zy = mul(abs8(r.sy), max_z);
+        const __m256 dx = mul(g5, _mm256_add_ps(max_x, zx)), dy = mul(g5, _mm256_add_ps(max_y, zy));
+        const __m256 dz = mul(g3, max_zs);
+        const __m256 de = _mm256_add_ps(_mm256_mul_ps(two, _mm256_add_ps(mul(mul(g2, max_x), max_y), mul(dy, max_x))),
+                                        _mm256_mul_ps(two, mul(dx, max_y)));
+        const __m256 sum = _mm256_add_ps(_mm256_add_ps(mul(mul(g3, max_e), max_zs), mul(de, max_zs)), mul(dz, max_e));
+        ok = _mm256_and_ps(ok, _mm256_cmp_ps(abs8(tt), _mm256_mul_ps(_mm256_set1_ps(3.0f), sum), _CMP_GT_OQ));
+        mask = _mm256_movemask_ps(ok);
+        if (mask == 0) return false;
+    }
     if constexpr (AnyHit) {
         return true;
     } else {
@@ -80,10 +103,10 @@ inline bool intersect_block_avx2(const TriBlock8& b, const RayShear8& r, float t
             const int i = __builtin_ctz(m);
             if (ft[i] < ft[best]) best = i;
         }
-        alignas(32) float fv[8], fw[8], fi[8];
-        _mm256_store_ps(fv, v); _mm256_store_ps(fw, w); _mm256_store_ps(fi, inv_det);
+        alignas(32) float fv[8], fw[8], fd[8];
+        _mm256_store_ps(fv, v); _mm256_store_ps(fw, w); _mm256_store_ps(fd, det);
         tmax = ft[best];
-        hit = {ft[best], b.prim[best], fv[best] * fi[best], fw[best] * fi[best]};
+        hit = {ft[best], b.prim[best], fv[best] / fd[best], fw[best] / fd[best]};
         return true;
     }
 }

@@ -3,6 +3,7 @@
 // them in double precision when one is exactly zero, so that rays through shared edges and vertices
 // hit at least one of the triangles. Backfaces are not culled.
 #pragma once
+#include "math/constants.h"
 #include "math/ray.h"
 
 namespace neumann {
@@ -47,8 +48,26 @@ struct TriangleHit {
     float t, u, v;
 };
 
+/// Bound on the rounding error of t * det, where t is computed from the sheared vertex
+/// coordinates; after the error analysis of pbrt-v3 (section 3.9.6). max_x, max_y: largest |x|,
+/// |y| of the sheared vertices; zx, zy: largest |z| before scaling times |sx|, |sy| (the shear's
+/// share of their error, in units of length, so the bound holds for any |d|); max_zs: largest |z|
+/// after scaling by 1 / d_z; max_e: largest |edge function|. Products are kept unfused so that
+/// the AVX2 kernel's bound is the same float.
+inline float triangle_t_error_scaled(float max_x, float max_y, float zx, float zy, float max_zs, float max_e) {
+    const float dx = no_contract(gamma_bound(5) * (max_x + zx)), dy = no_contract(gamma_bound(5) * (max_y + zy));
+    const float dz = no_contract(gamma_bound(3) * max_zs);
+    const float de = 2 * (no_contract(no_contract(gamma_bound(2) * max_x) * max_y) + no_contract(dy * max_x)) +
+                     2 * no_contract(dx * max_y);
+    const float sum = no_contract(no_contract(gamma_bound(3) * max_e) * max_zs) + no_contract(de * max_zs) +
+                      no_contract(dz * max_e);
+    return 3 * sum;
+}
+
 /// Watertight test of triangle (p0, p1, p2) against a sheared ray for t in [tmin, tmax].
-/// Degenerate triangles (zero determinant) and NaN vertices never hit.
+/// Degenerate triangles (zero determinant) and NaN vertices never hit, and neither do hits whose
+/// t is not certainly positive: a ray leaving a surface would otherwise hit a neighbour lying just
+/// behind its origin, and whether it did would depend on which triangles the traversal tests.
 inline bool intersect_triangle(const RayShear& s, const Vec3f& p0, const Vec3f& p1, const Vec3f& p2,
                                float tmin, float tmax, TriangleHit& out) {
     const Vec3f a = p0 - s.o, b = p1 - s.o, c = p2 - s.o;
@@ -71,10 +90,17 @@ inline bool intersect_triangle(const RayShear& s, const Vec3f& p0, const Vec3f& 
     if (det == 0.0f) return false;  // NaN passes here and fails the t test below
     const float az = s.sz * a[s.kz], bz = s.sz * b[s.kz], cz = s.sz * c[s.kz];
     const float tt = (no_contract(u * az) + no_contract(v * bz)) + no_contract(w * cz);
-    const float inv_det = 1.0f / det;
-    const float t = tt * inv_det;
-    if (!(t >= tmin && t <= tmax)) return false;
-    out = {t, v * inv_det, w * inv_det};
+    // A division, not a product with 1 / det: det of a 1e-20-sized triangle is a denormal
+    // whose reciprocal overflows.
+    const float t = tt / det;
+    if (!(t >= tmin && t <= tmax && t > 0)) return false;
+    const float max_z = std::max({std::abs(a[s.kz]), std::abs(b[s.kz]), std::abs(c[s.kz])});
+    const float err = triangle_t_error_scaled(
+        std::max({std::abs(ax), std::abs(bx), std::abs(cx)}), std::max({std::abs(ay), std::abs(by), std::abs(cy)}),
+        no_contract(std::abs(s.sx) * max_z), no_contract(std::abs(s.sy) * max_z),
+        std::max({std::abs(az), std::abs(bz), std::abs(cz)}), std::max({std::abs(u), std::abs(v), std::abs(w)}));
+    if (!(std::abs(tt) > err)) return false;  // t within its error bound of 0
+    out = {t, v / det, w / det};
     return true;
 }
 

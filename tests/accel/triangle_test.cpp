@@ -2,6 +2,8 @@
 // naive tests: shared edges and vertices, zero direction components, [tmin, tmax], degeneracy.
 #include <gtest/gtest.h>
 #include "geometry/triangle.h"
+#include <cmath>
+#include <cstdlib>
 #include <vector>
 #include "math/rng.h"
 
@@ -80,9 +82,17 @@ TEST(Triangle, HonoursTminTmax) {
     r.tmin = 2.001f;
     r.tmax = infinity;
     EXPECT_FALSE(hit(r, A, B, C));
-    r = {{0.25f, 0.25f, 0}, {0, 0, -1}};  // origin on the surface, t = 0
+    // Origin on the surface: t = 0 is not certainly positive, so the ray does not hit the
+    // surface it starts on, even with tmin = 0 (nor with tmin < 0: t must be positive).
+    r = {{0.25f, 0.25f, 0}, {0, 0, -1}};
+    EXPECT_FALSE(hit(r, A, B, C));
+    r.tmin = -1.0f;
+    EXPECT_FALSE(hit(r, A, B, C));
+    // The bound is the rounding error of this ray's arithmetic, not a fixed epsilon: here every
+    // step is exact, so a surface 1e-9 in front is hit and one 1e-9 behind is not.
+    r = {{0.25f, 0.25f, 1e-9f}, {0, 0, -1}};
     EXPECT_TRUE(hit(r, A, B, C));
-    r.tmin = 1e-4f;
+    r = {{0.25f, 0.25f, -1e-9f}, {0, 0, -1}};
     EXPECT_FALSE(hit(r, A, B, C));
 }
 
@@ -107,4 +117,69 @@ TEST(Triangle, DegenerateAndNonFinite) {
 TEST(Triangle, TinyAndHugeTriangles) {
     EXPECT_TRUE(hit({{0.2e-20f, 0.2e-20f, 1}, {0, 0, -1}}, A * 1e-20f, B * 1e-20f, C * 1e-20f));
     EXPECT_TRUE(hit({{0.2e15f, 0.2e15f, 1}, {0, 0, -1}}, A * 1e15f, B * 1e15f, C * 1e15f));
+}
+
+namespace {
+
+/// t of the ray's intersection with the triangle's plane, in double (a reference far more
+/// accurate than the float test it checks).
+double plane_t_double(const Ray& r, Vec3f p0, Vec3f p1, Vec3f p2) {
+    const double e1[3] = {double(p1.x) - p0.x, double(p1.y) - p0.y, double(p1.z) - p0.z};
+    const double e2[3] = {double(p2.x) - p0.x, double(p2.y) - p0.y, double(p2.z) - p0.z};
+    const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double w[3] = {double(p0.x) - r.o.x, double(p0.y) - r.o.y, double(p0.z) - r.o.z};
+    return (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]) / (n[0] * r.d.x + n[1] * r.d.y + n[2] * r.d.z);
+}
+
+}  // namespace
+
+TEST(Triangle, HitsAreCertainlyInFrontOfTheOrigin) {
+    // Rays leave points on (in float: next to) random triangles of every scale, in random
+    // directions of random length. Whenever the test reports a hit, the exact plane distance must
+    // be positive. Without the error bound on t about half of these rays hit the triangle they
+    // leave, and over a hundred of them a plane that lies behind the origin.
+    Pcg32 rng = Pcg32::stream(0x7e57, 0);
+    int hits = 0, control_misses = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const float scale = std::pow(10.0f, rng.next_float() * 8 - 4);
+        const Vec3f centre = Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * (scale * 10);
+        const auto vertex = [&] {
+            return centre + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * scale;
+        };
+        const Vec3f p0 = vertex(), p1 = vertex(), p2 = vertex();
+        const float b1 = 0.1f + rng.next_float() * 0.3f, b2 = 0.1f + rng.next_float() * 0.3f;
+        const Vec3f o = p0 * (1 - b1 - b2) + p1 * b1 + p2 * b2;
+        const float length_scale = std::pow(10.0f, rng.next_float() * 4 - 2);
+        const Vec3f d = Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * length_scale;
+        const Ray r{o, d};
+        TriangleHit h;
+        if (intersect_triangle(r, p0, p1, p2, h)) {
+            ++hits;
+            EXPECT_GT(plane_t_double(r, p0, p1, p2), 0.0) << "trial " << trial << ": reported t = " << h.t;
+        }
+        // Control: the bound must not swallow real hits. From 1e-3 of the triangle's size above
+        // the same point, a ray back towards the surface hits it.
+        const Vec3f n = normalize(cross(p1 - p0, p2 - p0));
+        if (!intersect_triangle({o + n * (scale * 1e-3f), -n * length_scale}, p0, p1, p2, h)) ++control_misses;
+    }
+    // The hits left are of a plane that lies, exactly, just in front of the rounded origin.
+    EXPECT_LT(hits, 400);
+    EXPECT_EQ(control_misses, 0);
+}
+
+TEST(Triangle, SponzaSelfIntersectionRegression) {
+    // Two diffuse bounce rays from the Sponza benchmark whose float t for a neighbouring triangle
+    // came out positive (3.9e-6, 1.8e-5) while the plane lies behind the origin (exact t -3.4e-5,
+    // -1.0e-5); which structure reported the hit depended on its box culling.
+    const auto hex = [](const char* s) { return std::strtof(s, nullptr); };
+    const Ray r0{{hex("0x1.8e1362p+1"), hex("0x1.f4961p+3"), hex("-0x1.369754p+1")},
+                 {hex("0x1.89f0cp-1"), hex("0x1.1c6e0ep-1"), hex("0x1.42d42p-2")}};
+    EXPECT_FALSE(hit(r0, {hex("0x1.5a78cp+3"), hex("0x1.f44412p+3"), hex("-0x1.3591c4p+1")},
+                     {hex("0x1.5aba4ap+3"), hex("0x1.f495fep+3"), hex("-0x1.3697f2p+1")},
+                     {hex("0x1.da7b0cp-8"), hex("0x1.f495fep+3"), hex("-0x1.3697f2p+1")}));
+    const Ray r1{{hex("0x1.4675a6p+1"), hex("0x1.ec9d08p+3"), hex("-0x1.425e72p+1")},
+                 {hex("0x1.67811ap-1"), hex("-0x1.16c92ep-1"), hex("0x1.d5cdfep-2")}};
+    EXPECT_FALSE(hit(r1, {hex("0x1.9c9f94p+2"), hex("0x1.e7255cp+3"), hex("-0x1.425e9ap+1")},
+                     {hex("0x1.c824b4p+2"), hex("0x1.e7255cp+3"), hex("-0x1.425e9ap+1")},
+                     {hex("0x1.da7b0cp-8"), hex("0x1.efc93p+3"), hex("-0x1.425e9ap+1")}));
 }
