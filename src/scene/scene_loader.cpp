@@ -261,7 +261,8 @@ void compute_smooth_normals(TriangleMesh& mesh) {
 
 class SceneBuilder {
   public:
-    SceneBuilder(Reader& r, Scene& scene) : r_(r), scene_(scene) {}
+    SceneBuilder(Reader& r, Scene& scene, size_t max_triangles)
+        : r_(r), scene_(scene), max_triangles_(max_triangles) {}
 
     void build(const Value& root) {
         if (!r_.expect_object(root, "", "the scene")) return;
@@ -280,6 +281,7 @@ class SceneBuilder {
   private:
     Reader& r_;
     Scene& scene_;
+    size_t max_triangles_;
     MaterialTable table_;
     uint32_t default_material_ = 0;
     std::map<std::string, int> texture_cache_;
@@ -735,6 +737,14 @@ class SceneBuilder {
             }
             r_.check_keys(s, p, "a " + *type + " shape", keys);
             ++scene_.shape_count;
+            // A few bytes of JSON can ask for any number of subdivided teapots: stop at the limit
+            // rather than at the machine's memory (and before 32-bit vertex indices wrap).
+            if (scene_.triangle_count() > max_triangles_ || scene_.positions.size() > max_triangles_ * 3) {
+                r_.error(s, p, "the scene has " + std::to_string(scene_.triangle_count()) +
+                                   " triangles after this shape, more than the limit of " +
+                                   std::to_string(max_triangles_));
+                return;
+            }
         }
     }
 
@@ -810,7 +820,7 @@ std::unique_ptr<Scene> build_scene(const Value& root, const std::string& name, c
     auto scene = std::make_unique<Scene>();
     scene->file = name;
     Reader reader(name, base_dir, diag);
-    SceneBuilder builder(reader, *scene);
+    SceneBuilder builder(reader, *scene, std::min(options.max_triangles, size_t(0xFFFFFFFFu / 3)));
     builder.build(root);
     if (diag.has_errors()) return nullptr;
     if (options.build_accel) scene->finalize(options.accel);

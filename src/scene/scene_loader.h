@@ -11,6 +11,9 @@ namespace neumann {
 struct SceneLoadOptions {
     AccelKind accel = AccelKind::Bvh;
     bool build_accel = true;  // false: parse and validate only
+    // More triangles than this (after any shape) is an error; vertex indices are 32-bit, so the
+    // limit is never above 2^32 / 3.
+    size_t max_triangles = size_t(1) << 30;
 };
 
 /// Loads a scene file; relative paths resolve against its folder. nullptr when diag has errors.

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <unistd.h>
 
 #include "scene/scene_loader.h"
 
@@ -151,4 +152,34 @@ TEST(SceneLoading, TheIssueExampleLoads) {
     EXPECT_EQ(s->spheres.size(), 1u);
     EXPECT_EQ(s->materials.size(), 8u);  // the default plus seven
     EXPECT_EQ(s->camera.width(), 64);
+}
+
+TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
+    // 32 patches x 8^2 x 2 = 4096 triangles per teapot: the third one crosses a 10000 limit, and
+    // loading stops there instead of going on to the tenth.
+    std::string shapes = R"("shapes": [)";
+    for (int i = 0; i < 10; ++i) shapes += std::string(i ? ", " : "") + R"({"type": "teapot"})";
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    opt.max_triangles = 10000;
+    EXPECT_EQ(load_scene_from_string(with_camera(shapes + "]"), "s.json", "", diag, opt), nullptr);
+    EXPECT_EQ(diag.to_string(),
+              "s.json:3:52: error: the scene has 12288 triangles after this shape, more than the limit of 10000 (at shapes[2])\n");
+}
+
+TEST(SceneErrors, DevicesAreNotReadAsFiles) {
+    // /dev/zero never ends: reading it whole would exhaust memory. Links named like a mesh and an
+    // environment map point at it.
+    if (!std::filesystem::exists("/dev/zero")) GTEST_SKIP() << "no /dev/zero";
+    const auto dir = std::filesystem::temp_directory_path() / ("neumann_devices_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::error_code ec;
+    std::filesystem::create_symlink("/dev/zero", dir / "zero.obj", ec);
+    std::filesystem::create_symlink("/dev/zero", dir / "zero.hdr", ec);
+    const std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "zero.obj"}])"), dir.string());
+    EXPECT_NE(e.find("not a regular file"), std::string::npos) << e;
+    const std::string e2 = errors_of(with_camera(R"("lights": [{"type": "environment", "file": "zero.hdr"}])"), dir.string());
+    EXPECT_NE(e2.find("not a regular file"), std::string::npos) << e2;
+    std::filesystem::remove_all(dir, ec);
 }

@@ -413,7 +413,7 @@ class Parser {
             ++pos_;
             skip_space();
             Value member = parse_value(depth + 1);
-            v.object.emplace_back(std::move(key), std::move(member));
+            v.object.push_back(Member{std::move(key), std::move(member)});
             v.key_lines.push_back(kl);
             v.key_columns.push_back(kc);
             v.key_used.push_back(false);

@@ -14,13 +14,15 @@ namespace neumann::json {
 
 enum class Type { Null, Bool, Number, String, Array, Object };
 
+struct Member;
+
 struct Value {
     Type type = Type::Null;
     bool boolean = false;
     double number = 0;
     std::string string;
     std::vector<Value> array;
-    std::vector<std::pair<std::string, Value>> object;  // in file order
+    std::vector<Member> object;                         // in file order
     uint32_t line = 0, column = 0;                      // where the value starts (1-based)
     std::vector<uint32_t> key_lines, key_columns;       // per object member: where its key starts
     mutable std::vector<bool> key_used;                 // per object member: set by find()
@@ -36,6 +38,13 @@ struct Value {
     bool is_null() const { return type == Type::Null; }
     /// "number", "string", "array", "object", "bool" or "null".
     const char* type_name() const;
+};
+
+/// An object member. Not std::pair: a pair of an incomplete Value may not be instantiated (clang
+/// with libstdc++ rejects it), a plain struct may.
+struct Member {
+    std::string first;  // the key
+    Value second;
 };
 
 /// Deepest array/object nesting accepted; deeper input is an error, never a stack overflow.

@@ -17,8 +17,15 @@ std::string resolved_path(const std::string& path) {
 
 std::optional<std::string> read_whole_file(const std::string& path, std::string& error) {
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
+    const auto status = std::filesystem::status(path, ec);
+    if (std::filesystem::is_directory(status)) {
         error = "cannot read '" + resolved_path(path) + "': it is a directory";
+        return std::nullopt;
+    }
+    // Devices such as /dev/zero never end; pipes (process substitution) do, so they are allowed.
+    if (std::filesystem::is_character_file(status) || std::filesystem::is_block_file(status) ||
+        std::filesystem::is_socket(status)) {
+        error = "cannot read '" + resolved_path(path) + "': not a regular file";
         return std::nullopt;
     }
     std::FILE* f = std::fopen(path.c_str(), "rb");
