@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <string>
+#include "core/fp_traps.h"
 #include "core/parallel.h"
 #include <cstdio>
 #include "accel/build_input.h"
@@ -40,7 +41,10 @@ class EmbreeAccel final : public Accel {
         rtcCommitGeometry(geom);
         rtcAttachGeometry(scene_, geom);
         rtcReleaseGeometry(geom);
-        rtcCommitScene(scene_);
+        {
+            const FpTrapsOff quiet;
+            rtcCommitScene(scene_);
+        }
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         // What Embree still holds after the build (its memory monitor), plus our primitive map.
         stats_.bytes = size_t(std::max<long long>(0, live_bytes_)) + prims_.size() * sizeof(uint32_t);
@@ -61,7 +65,10 @@ class EmbreeAccel final : public Accel {
         rh.ray.mask = 0xFFFFFFFFu; rh.ray.flags = 0; rh.ray.time = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(scene_, &ctx, &rh);
+        {
+            const FpTrapsOff quiet;  // Embree's kernels make NaNs on purpose
+            rtcIntersect1(scene_, &ctx, &rh);
+        }
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
         hit = {rh.ray.tfar, prims_[rh.hit.primID], rh.hit.u, rh.hit.v};
         return true;
@@ -76,7 +83,10 @@ class EmbreeAccel final : public Accel {
         r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
         r.tnear = ray.tmin; r.tfar = ray.tmax;
         r.mask = 0xFFFFFFFFu; r.flags = 0; r.time = 0;
-        rtcOccluded1(scene_, &ctx, &r);
+        {
+            const FpTrapsOff quiet;
+            rtcOccluded1(scene_, &ctx, &r);
+        }
         return r.tfar < 0;  // Embree sets tfar to -inf on occlusion
     }
 

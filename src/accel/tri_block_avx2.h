@@ -64,7 +64,9 @@ inline bool intersect_block_avx2(const TriBlock8& b, const RayShear8& r, float t
     const __m256 tt = _mm256_add_ps(_mm256_add_ps(nc8(_mm256_mul_ps(u, _mm256_mul_ps(r.sz, az))),
                                                   nc8(_mm256_mul_ps(v, _mm256_mul_ps(r.sz, bz)))),
                                     nc8(_mm256_mul_ps(w, _mm256_mul_ps(r.sz, cz))));
-    const __m256 t = _mm256_div_ps(tt, det);  // a division, see intersect_triangle()
+    // A division, see intersect_triangle(); by 1 in the lanes already out (det 0 or NaN), which
+    // keeps the kernel free of floating-point exceptions (--fp-traps).
+    const __m256 t = _mm256_div_ps(tt, _mm256_blendv_ps(_mm256_set1_ps(1.0f), det, ok));
     ok = _mm256_and_ps(ok, _mm256_and_ps(_mm256_cmp_ps(t, _mm256_set1_ps(tmin), _CMP_GE_OQ),
                                          _mm256_cmp_ps(t, _mm256_set1_ps(tmax), _CMP_LE_OQ)));
     ok = _mm256_and_ps(ok, _mm256_cmp_ps(t, zero, _CMP_GT_OQ));
@@ -73,7 +75,8 @@ inline bool intersect_block_avx2(const TriBlock8& b, const RayShear8& r, float t
     {
         // t must be certainly positive: triangle_t_error_scaled(), operation for operation.
         const __m256 sign = _mm256_set1_ps(-0.0f);
-        const auto abs8 = [&](__m256 x) { return _mm256_andnot_ps(sign, x); };
+        // Lanes already out are zeroed first: max_ps raises FE_INVALID on their NaNs.
+        const auto abs8 = [&](__m256 x) { return _mm256_and_ps(_mm256_andnot_ps(sign, x), ok); };
         const auto max3 = [&](__m256 x, __m256 y, __m256 z) {
             return _mm256_max_ps(_mm256_max_ps(abs8(x), abs8(y)), abs8(z));
         };

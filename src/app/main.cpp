@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "app/render_command.h"
+#include "core/fp_traps.h"
 
 namespace {
 
@@ -60,6 +61,10 @@ int main(int argc, char** argv) {
     render->add_option("--write-strategies", args.write_strategies,
                        "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder");
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
+    bool fp_traps = false;
+    render->add_flag("--fp-traps", fp_traps,
+                     "Debugging: stop with SIGFPE at the first invalid operation, division by zero or overflow "
+                     "(also NEUMANN_FP_TRAPS=1)");
 
     InfoArgs info_args;
     auto* info = app.add_subcommand("info", "Describe a scene: shapes, triangles, lights, materials, bounds");
@@ -73,6 +78,9 @@ int main(int argc, char** argv) {
         return rc == 0 ? 0 : 2;
     }
 
+    if (fp_traps || fp_traps_requested_by_environment()) {
+        if (!enable_fp_traps()) std::fprintf(stderr, "neumann: --fp-traps is not supported on this platform\n");
+    }
     if (*render) {
         args.cancel = &g_cancel;
         return run_render(args);

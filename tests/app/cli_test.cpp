@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -122,4 +123,41 @@ TEST(Cli, InfoDescribesTheScene) {
     std::string s = slurp(out);
     EXPECT_NE(s.find("triangles    32"), std::string::npos) << s;
     EXPECT_NE(s.find("area 2"), std::string::npos) << s;
+}
+
+// Floating-point traps on (TESTING.md E): the analytic and Cornell scenes render with every
+// integrator and structure without one invalid operation, division by zero or overflow, and
+// without rejected samples. A trap would end the process with SIGFPE.
+TEST(Cli, FpTrapsStayQuietOnTheAnalyticScenes) {
+    const fs::path stats = scratch("fp_stats.json");
+    for (const char* scene : {"furnace", "cornell-box", "cornell-spheres", "caustic"}) {
+        for (const char* integrator : {"path", "light", "bdpt", "ao"}) {
+            CliRun r = run("render " + scenes + "/" + scene + ".json --fp-traps --spp 2 --resolution 48x48 --integrator " +
+                           integrator + " --stats " + stats.string() + " -q -o " + scratch("fp.exr").string());
+            EXPECT_EQ(r.code, 0) << scene << " / " << integrator << ": " << r.err;
+            EXPECT_NE(slurp(stats).find("\"invalid_samples\": 0,"), std::string::npos) << scene << " / " << integrator;
+        }
+    }
+    for (const char* accel : {"kdtree", "bvh-sbvh", "bruteforce", "embree"}) {
+        CliRun r = run("render " + scenes + "/cornell-spheres.json --fp-traps --spp 2 --resolution 48x48 --accel " +
+                       std::string(accel) + " -q -o " + scratch("fp.exr").string());
+        EXPECT_EQ(r.code, 0) << accel << ": " << r.err;
+    }
+}
+
+// The control: the environment variable turns the traps on as well, and they do fire. A scene
+// whose only light has radiance 1e38 overflows as soon as the film sums two samples.
+TEST(Cli, FpTrapsFire) {
+    const fs::path scene = scratch("overflow.json");
+    std::ofstream(scene) << R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [8, 8]},
+        "shapes": [{"type": "sphere", "radius": 1}], "lights": [{"type": "environment", "radiance": 3e38}]})";
+    CliRun quiet = run("render " + scene.string() + " --spp 4 -q -o " + scratch("o.exr").string());
+    EXPECT_EQ(quiet.code, 0) << quiet.err;  // without traps the overflow is only an inf pixel
+    CliRun trapped = run("render " + scene.string() + " --fp-traps --spp 4 -q -o " + scratch("o.exr").string());
+    EXPECT_EQ(trapped.code, 128 + SIGFPE) << trapped.err;  // the shell's report of a SIGFPE death
+    EXPECT_NE(trapped.err.find("floating-point trap: overflow"), std::string::npos) << trapped.err;
+    const std::string env_cmd = "NEUMANN_FP_TRAPS=1 " + exe + " render " + scene.string() + " --spp 4 -q -o " +
+                                scratch("o.exr").string() + " 2>/dev/null";
+    const int status = std::system(env_cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGFPE) << status;
 }
