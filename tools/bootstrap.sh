@@ -2,7 +2,8 @@
 # One-command set-up on a fresh Debian machine: installs what is missing, builds, then either
 # renders the bundled default scene (`render`) or runs every test (`test`).
 #   tools/bootstrap.sh render   -> out/cornell-box.png
-#   tools/bootstrap.sh test     -> the whole ctest suite
+#   tools/bootstrap.sh test     -> the whole ctest suite, then again built with ASan + UBSan
+#                                  (NEU_SANITIZERS=0 skips that second pass)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -42,6 +43,16 @@ case "$mode" in
   test)
     echo "== running the test suite"
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+    if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
+      san_dir="${NEU_SANITIZE_BUILD_DIR:-build-asan}"
+      echo "== building with AddressSanitizer and UndefinedBehaviorSanitizer ($san_dir, -O1)"
+      cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+        -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF >/dev/null
+      cmake --build "$san_dir" -j "$jobs"
+      echo "== running the test suite under the sanitizers (any report fails it)"
+      ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+        ctest --test-dir "$san_dir" --output-on-failure -j "$jobs" --timeout 1800
+    fi
     ;;
   *)
     echo "usage: tools/bootstrap.sh render|test" >&2

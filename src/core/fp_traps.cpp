@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <unistd.h>
-#include <oneapi/tbb/task_scheduler_observer.h>
 
 namespace neumann {
 
@@ -35,16 +34,9 @@ void on_sigfpe(int, siginfo_t* info, void*) {
     std::signal(SIGFPE, SIG_DFL);
 }
 
-// Every thread of the pool unmasks the traps when it starts taking work.
-class TrapObserver final : public tbb::task_scheduler_observer {
-  public:
-    TrapObserver() { observe(true); }
-    void on_scheduler_entry(bool) override {
-#if defined(__GLIBC__)
-        feenableexcept(k_traps);
-#endif
-    }
-};
+// Per thread: the traps were unmasked here (a thread that masked them itself, FpTrapsOff, restores
+// them on its own).
+thread_local bool t_applied = false;
 
 }  // namespace
 
@@ -57,7 +49,7 @@ bool enable_fp_traps() {
     sigaction(SIGFPE, &sa, nullptr);
     std::feclearexcept(FE_ALL_EXCEPT);
     feenableexcept(k_traps);
-    static TrapObserver observer;
+    t_applied = true;
     g_enabled = true;
     return true;
 #else
@@ -66,6 +58,14 @@ bool enable_fp_traps() {
 }
 
 bool fp_traps_enabled() { return g_enabled; }
+
+void detail::apply_fp_traps_to_this_thread() {
+#if defined(__GLIBC__)
+    if (t_applied || !g_enabled.load(std::memory_order_relaxed)) return;
+    feenableexcept(k_traps);
+    t_applied = true;
+#endif
+}
 
 bool fp_traps_requested_by_environment() {
     const char* v = std::getenv("NEUMANN_FP_TRAPS");

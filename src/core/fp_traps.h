@@ -6,7 +6,7 @@
 namespace neumann {
 
 /// Unmasks FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW on the calling thread and on every thread
-/// of the task pool that starts work from now on, and installs a SIGFPE handler that names the
+/// of the task pool as it takes work (parallel.cpp), and installs a SIGFPE handler that names the
 /// exception before the process dies. Call before any parallel work. Returns false where the
 /// platform cannot trap (non-glibc).
 bool enable_fp_traps();
@@ -16,6 +16,12 @@ bool fp_traps_enabled();
 
 /// True when the environment variable NEUMANN_FP_TRAPS is set to something other than "" or "0".
 bool fp_traps_requested_by_environment();
+
+namespace detail {
+/// Called by the task pool at the start of every chunk of work: unmasks the traps on this thread
+/// if they are on and it has not done so yet (one thread-local load otherwise).
+void apply_fp_traps_to_this_thread();
+}  // namespace detail
 
 /// Masks the traps on this thread while it lives, if they are on (otherwise it costs one load):
 /// for third-party kernels that make NaNs and infinities on purpose (Embree's traversal).

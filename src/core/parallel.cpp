@@ -1,5 +1,7 @@
 #include "core/parallel.h"
 
+#include "core/fp_traps.h"
+
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -37,13 +39,15 @@ void parallel_for(int64_t begin, int64_t end, const std::function<void(int64_t)>
     }
     tbb::parallel_for(tbb::blocked_range<int64_t>(begin, end, size_t(std::max<int64_t>(1, grain))),
                       [&](const tbb::blocked_range<int64_t>& r) {
+                          detail::apply_fp_traps_to_this_thread();
                           for (int64_t i = r.begin(); i < r.end(); ++i) body(i);
                       });
 }
 
 void parallel_invoke(const std::function<void()>& a, const std::function<void()>& b) {
     if (thread_count() == 1) { a(); b(); return; }
-    tbb::parallel_invoke(a, b);
+    tbb::parallel_invoke([&] { detail::apply_fp_traps_to_this_thread(); a(); },
+                         [&] { detail::apply_fp_traps_to_this_thread(); b(); });
 }
 
 int this_thread_index() {

@@ -105,9 +105,13 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     hit.t = h.t;
     hit.p = b0 * p0 + b1 * p1 + b2 * p2;
     hit.p_error = gamma_bound(7) * (abs(b0 * p0) + abs(b1 * p1) + abs(b2 * p2));
-    Vec3f ng = cross(p1 - p0, p2 - p0);
-    float ng_len = length(ng);
-    hit.ng = ng_len > 0 ? ng / ng_len : Vec3f(0, 0, 1);
+    // The normal in double: for a 1e-12-sized triangle the cross product is 1e-24, and its squared
+    // length underflows in float (the spawned rays then leave along a wrong normal).
+    const double e1x = double(p1.x) - p0.x, e1y = double(p1.y) - p0.y, e1z = double(p1.z) - p0.z;
+    const double e2x = double(p2.x) - p0.x, e2y = double(p2.y) - p0.y, e2z = double(p2.z) - p0.z;
+    const double nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
+    const double ng_len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    hit.ng = ng_len > 0 ? Vec3f(float(nx / ng_len), float(ny / ng_len), float(nz / ng_len)) : Vec3f(0, 0, 1);
     Vec3f ns = hit.ng;
     if (has_vertex_normals_) {
         Vec3f n = b0 * normals[idx[0]] + b1 * normals[idx[1]] + b2 * normals[idx[2]];
