@@ -3,6 +3,7 @@
 // use spatial splits), rtcIntersect1 / rtcOccluded1 for the queries.
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <string>
@@ -61,7 +62,10 @@ class EmbreeAccel final : public Accel {
         RTCRayHit rh;
         rh.ray.org_x = ray.o.x; rh.ray.org_y = ray.o.y; rh.ray.org_z = ray.o.z;
         rh.ray.dir_x = ray.d.x; rh.ray.dir_y = ray.d.y; rh.ray.dir_z = ray.d.z;
-        rh.ray.tnear = ray.tmin; rh.ray.tfar = ray.tmax;
+        // Embree requires tnear >= 0 (it asserts); hits at t <= 0 are not hits for us either.
+        const float tnear = std::max(ray.tmin, 0.0f);
+        if (!(tnear <= ray.tmax)) return false;
+        rh.ray.tnear = tnear; rh.ray.tfar = ray.tmax;
         rh.ray.mask = 0xFFFFFFFFu; rh.ray.flags = 0; rh.ray.time = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -81,7 +85,9 @@ class EmbreeAccel final : public Accel {
         RTCRay r;
         r.org_x = ray.o.x; r.org_y = ray.o.y; r.org_z = ray.o.z;
         r.dir_x = ray.d.x; r.dir_y = ray.d.y; r.dir_z = ray.d.z;
-        r.tnear = ray.tmin; r.tfar = ray.tmax;
+        const float tnear = std::max(ray.tmin, 0.0f);
+        if (!(tnear <= ray.tmax)) return false;
+        r.tnear = tnear; r.tfar = ray.tmax;
         r.mask = 0xFFFFFFFFu; r.flags = 0; r.time = 0;
         {
             const FpTrapsOff quiet;

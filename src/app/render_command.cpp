@@ -105,6 +105,10 @@ int run_render(const RenderArgs& args) {
     auto scene = load_scene(args.scene, diag, load);
     diag.print(stderr);
     if (!scene) return 2;
+    const size_t skipped = scene->accel() ? scene->accel()->stats().skipped_triangles : 0;
+    if (skipped > 0)
+        std::fprintf(stderr, "%s: warning: %zu of %zu triangles are degenerate (zero area or out-of-range indices) and were skipped\n",
+                     args.scene.c_str(), skipped, scene->triangle_count());
 
     RenderSettings& s = scene->settings;
     if (args.integrator) s.integrator = *args.integrator;
@@ -157,10 +161,10 @@ int run_render(const RenderArgs& args) {
             "{{\n  \"integrator\": \"{}\",\n  \"spp\": {},\n  \"seconds\": {:.6f},\n  \"threads\": {},\n"
             "  \"rays\": {},\n  \"samples\": {},\n  \"samples_per_second\": {:.3f},\n  \"rays_per_second\": {:.3f},\n"
             "  \"invalid_samples\": {},\n  \"resolution\": [{}, {}],\n  \"accel\": \"{}\",\n  \"accel_build_ms\": {:.3f},\n"
-            "  \"triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n  \"output\": \"{}\"\n}}\n",
+            "  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n  \"output\": \"{}\"\n}}\n",
             integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
             result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
-            scene->accel_build_ms, scene->triangle_count(), result.cancelled ? "true" : "false", json::escape(args.scene),
+            scene->accel_build_ms, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
             json::escape(output));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }

@@ -123,6 +123,7 @@ TEST_P(Robustness, NanAndInfRaysMiss) {
         {{nan, 0, 0}, {0, 0, 1}},  {{0, 0, 0}, {nan, 0, 1}},   {{0, 0, 0}, {0, 0, 1}, nan, inf},
         {{0, 0, 0}, {0, 0, 1}, 0, nan}, {{inf, 0, 0}, {1, 0, 0}}, {{0, 0, 0}, {inf, 1, 0}},
         {{0, 0, 0}, {0, 0, 0}},     {{-inf, -inf, -inf}, {1, 1, 1}}, {{0, 0, 0}, {nan, nan, nan}},
+        {{0, 0, 0}, {0, 0, 1}, 0, -inf}, {{0, 0, 0}, {0, 0, 1}, -inf, -inf}, {{0, nan, 0}, {0, 0, 1}, nan, nan},
     };
     const auto t0 = std::chrono::steady_clock::now();
     for (const Ray& r : bad) {

@@ -161,3 +161,21 @@ TEST(Cli, FpTrapsFire) {
     const int status = std::system(env_cmd.c_str());
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGFPE) << status;
 }
+
+// Garbage geometry renders: 1e5 coincident copies of one triangle build and trace, and the
+// zero-area triangles are skipped and reported (stderr and --stats).
+TEST(Cli, DegenerateAndCoincidentTrianglesAreReportedAndSkipped) {
+    const fs::path mesh = scratch("garbage.obj"), scene = scratch("garbage.json"), stats = scratch("garbage_stats.json");
+    {
+        std::ofstream m(mesh);
+        m << "v -1 -1 0\nv 1 -1 0\nv 0 1 0\n";
+        for (int i = 0; i < 100000; ++i) m << "f 1 2 3\n";
+        for (int i = 0; i < 10; ++i) m << "f 1 1 2\n";
+    }
+    std::ofstream(scene) << R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [16, 16]},
+        "shapes": [{"type": "mesh", "file": ")" << mesh.string() << R"("}], "lights": [{"type": "environment", "radiance": 1}]})";
+    CliRun r = run("render " + scene.string() + " --spp 2 --stats " + stats.string() + " -o " + scratch("g.exr").string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: 10 of 100010 triangles are degenerate"), std::string::npos) << r.err;
+    EXPECT_NE(slurp(stats).find("\"skipped_triangles\": 10,"), std::string::npos) << slurp(stats);
+}
