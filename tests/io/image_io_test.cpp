@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include "film/io/image_io.h"
 #include "math/rng.h"
 #include "scene/loaders/read_file.h"
@@ -343,4 +344,17 @@ TEST(ImageIoErrors, ExistingFilesSurviveFailedWrites) {
         EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
     }
     EXPECT_EQ(files, 2);  // out.pfm and d.pfm/
+}
+
+// A JPEG whose Huffman table claims more than 256 codes made stb_image write past its table
+// (found by fuzz_texture); it is refused before stb sees it.
+TEST(ImageIoErrors, JpegHuffmanTableWithTooManyCodesIsRefused) {
+    std::ifstream in(std::string(NEU_SOURCE_DIR) + "/tests/fuzz/regressions/texture/jpeg-huffman-table-over-256-codes",
+                     std::ios::binary);
+    std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    ASSERT_GT(bytes.size(), 1u);
+    bytes.erase(0, 1);  // the fuzz target's format byte
+    std::string error;
+    EXPECT_FALSE(decode_image(bytes, "jpg", true, error));
+    EXPECT_NE(error.find("Huffman table with"), std::string::npos) << error;
 }

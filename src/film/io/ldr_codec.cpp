@@ -1,5 +1,6 @@
 // 8-bit (and 16-bit PNG) images through stb_image / stb_image_write. The one translation unit
 // that compiles the stb implementations.
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <string>
@@ -26,8 +27,51 @@
 
 namespace neumann::detail {
 
+namespace {
+
+/// stb_image (Debian's 2022-09 snapshot) builds a JPEG Huffman table into a 257-entry array
+/// without checking that the table's sixteen code counts sum to at most 256: a corrupt DHT segment
+/// writes past it (found by fuzz_texture). So every DHT segment is checked before stb sees the
+/// file. Segments are found by walking the markers; inside entropy-coded data a 0xFF byte is
+/// always followed by 0x00 (stuffing) or a restart marker, so a DHT marker there is a real one.
+/// Returns an error message, or "" when the file is not a JPEG or its tables are sound.
+std::string check_jpeg_huffman_tables(std::string_view b) {
+    if (b.size() < 2 || uint8_t(b[0]) != 0xFF || uint8_t(b[1]) != 0xD8) return "";
+    size_t pos = 2;
+    while (pos + 1 < b.size()) {
+        if (uint8_t(b[pos]) != 0xFF) { ++pos; continue; }
+        const uint8_t m = uint8_t(b[pos + 1]);
+        // Fill bytes, stuffed 0xFF, restart markers, SOI/EOI and TEM carry no length.
+        if (m == 0xFF) { ++pos; continue; }
+        if (m == 0x00 || (m >= 0xD0 && m <= 0xD9) || m == 0x01) { pos += 2; continue; }
+        if (pos + 4 > b.size()) return "";  // truncated: stb reports it
+        const size_t len = size_t(uint8_t(b[pos + 2])) << 8 | uint8_t(b[pos + 3]);
+        const size_t end = std::min(b.size(), pos + 2 + len);
+        if (m == 0xC4) {
+            // As stb reads them: a table is started while any of the segment is left, and may
+            // run past its end.
+            for (size_t p = pos + 4; p < end && p + 17 <= b.size();) {
+                size_t codes = 0;
+                for (int i = 0; i < 16; ++i) codes += uint8_t(b[p + 1 + size_t(i)]);
+                if (codes > 256) return "corrupt JPEG (a Huffman table with " + std::to_string(codes) + " codes, at most 256)";
+                p += 17 + codes;
+            }
+        }
+        // After a segment comes the next marker, or (after SOS) entropy-coded data, which the
+        // byte walk above skips.
+        pos = len >= 2 ? pos + 2 + len : pos + 2;
+    }
+    return "";
+}
+
+}  // namespace
+
 std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error) {
     if (bytes.size() > size_t(INT_MAX)) { error = "file too large"; return std::nullopt; }
+    if (std::string jpeg_error = check_jpeg_huffman_tables(bytes); !jpeg_error.empty()) {
+        error = jpeg_error;
+        return std::nullopt;
+    }
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int len = int(bytes.size());
     int w = 0, h = 0, n = 0;
