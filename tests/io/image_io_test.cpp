@@ -346,15 +346,30 @@ TEST(ImageIoErrors, ExistingFilesSurviveFailedWrites) {
     EXPECT_EQ(files, 2);  // out.pfm and d.pfm/
 }
 
-// A JPEG whose Huffman table claims more than 256 codes made stb_image write past its table
-// (found by fuzz_texture); it is refused before stb sees it.
+// JPEGs whose Huffman table claims more than 256 codes made stb_image write past its table
+// (found by fuzz_texture), once inside the file and once with the table cut off by its end, where
+// stb reads zeros; they are refused before stb sees them.
 TEST(ImageIoErrors, JpegHuffmanTableWithTooManyCodesIsRefused) {
-    std::ifstream in(std::string(NEU_SOURCE_DIR) + "/tests/fuzz/regressions/texture/jpeg-huffman-table-over-256-codes",
+    for (const char* name : {"jpeg-huffman-table-over-256-codes", "jpeg-huffman-table-cut-off-by-the-end-of-file"}) {
+        std::ifstream in(std::string(NEU_SOURCE_DIR) + "/tests/fuzz/regressions/texture/" + name, std::ios::binary);
+        std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+        ASSERT_GT(bytes.size(), 1u) << name;
+        bytes.erase(0, 1);  // the fuzz target's format byte
+        std::string error;
+        EXPECT_FALSE(decode_image(bytes, "jpg", true, error)) << name;
+        EXPECT_NE(error.find("Huffman table with"), std::string::npos) << name << ": " << error;
+    }
+}
+
+// A 33-byte run-length TGA claiming 2047x62975 pixels took seconds and 2 GB to "decode" (found by
+// fuzz_texture); an image larger than its bytes can hold is refused up front.
+TEST(ImageIoErrors, ImageClaimingMorePixelsThanItsBytesCanHoldIsRefused) {
+    std::ifstream in(std::string(NEU_SOURCE_DIR) + "/tests/fuzz/regressions/texture/tga-rle-claiming-129m-pixels",
                      std::ios::binary);
     std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-    ASSERT_GT(bytes.size(), 1u);
+    ASSERT_EQ(bytes.size(), 33u);
     bytes.erase(0, 1);  // the fuzz target's format byte
     std::string error;
-    EXPECT_FALSE(decode_image(bytes, "jpg", true, error));
-    EXPECT_NE(error.find("Huffman table with"), std::string::npos) << error;
+    EXPECT_FALSE(decode_image(bytes, "tga", true, error));
+    EXPECT_NE(error.find("image claims 2047x62975 pixels from only 32 bytes"), std::string::npos) << error;
 }

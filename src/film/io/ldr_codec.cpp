@@ -48,11 +48,11 @@ std::string check_jpeg_huffman_tables(std::string_view b) {
         const size_t len = size_t(uint8_t(b[pos + 2])) << 8 | uint8_t(b[pos + 3]);
         const size_t end = std::min(b.size(), pos + 2 + len);
         if (m == 0xC4) {
-            // As stb reads them: a table is started while any of the segment is left, and may
-            // run past its end.
-            for (size_t p = pos + 4; p < end && p + 17 <= b.size();) {
+            // As stb reads them: a table is started while any of the segment is left and may run
+            // past its end, and past the end of the file stb reads zeros.
+            for (size_t p = pos + 4; p < end;) {
                 size_t codes = 0;
-                for (int i = 0; i < 16; ++i) codes += uint8_t(b[p + 1 + size_t(i)]);
+                for (size_t i = p + 1; i < std::min(b.size(), p + 17); ++i) codes += uint8_t(b[i]);
                 if (codes > 256) return "corrupt JPEG (a Huffman table with " + std::to_string(codes) + " codes, at most 256)";
                 p += 17 + codes;
             }
@@ -81,6 +81,16 @@ std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::s
     }
     if (w <= 0 || h <= 0 || int64_t(w) * int64_t(h) > (int64_t(1) << 28)) {
         error = "invalid image size " + std::to_string(w) + "x" + std::to_string(h);
+        return std::nullopt;
+    }
+    // A few bytes of run-length TGA (or deflate, or JPEG) can claim any size, and decoding what the
+    // data cannot hold only allocates gigabytes and spins (a 33-byte TGA claimed 2047x62975; found
+    // by fuzz_texture). Up to 16M pixels are always decoded, beyond that at most 1100 pixels per
+    // byte of file, above deflate's and JPEG's best ratios on 8-bit colour.
+    if (const int64_t pixels = int64_t(w) * int64_t(h);
+        pixels > std::max<int64_t>(int64_t(1) << 24, int64_t(bytes.size()) * 1100)) {
+        error = "image claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels from only " +
+                std::to_string(bytes.size()) + " bytes (truncated or corrupt)";
         return std::nullopt;
     }
     Image img(w, h);
