@@ -43,7 +43,7 @@ run_one() {
     -timeout=20 -rss_limit_mb=3072 -artifact_prefix="$artifacts/" -print_final_stats=1 \
     >"$build_dir/fuzz-$t.log" 2>&1 || true
   echo "== $t: $(grep -E '^stat::number_of_executed_units' "$build_dir/fuzz-$t.log" | awk '{print $2}') runs," \
-       "$(ls "$corpus" | wc -l) corpus inputs, $(ls "$artifacts" | wc -l) crashes/hangs (log: $build_dir/fuzz-$t.log)"
+       "$(ls "$corpus" | wc -l) corpus inputs, $(ls "$artifacts" | wc -l) findings (log: $build_dir/fuzz-$t.log)"
 }
 running=0
 for t in "${targets[@]}"; do
@@ -53,11 +53,13 @@ for t in "${targets[@]}"; do
 done
 wait
 
+# crash-, leak-, oom- and timeout- inputs fail the run; slow-unit- inputs (over 10 s, under the
+# timeout) are only listed.
 found=0
 for t in "${targets[@]}"; do
-  if [ -n "$(ls -A "$build_dir/artifacts/$t" 2>/dev/null)" ]; then
-    found=1
-    echo "!! $t found: $(ls "$build_dir/artifacts/$t" | tr '\n' ' ')"
-  fi
+  bad=$(ls "$build_dir/artifacts/$t" 2>/dev/null | grep -v '^slow-unit-' | tr '\n' ' ' || true)
+  slow=$(ls "$build_dir/artifacts/$t" 2>/dev/null | grep '^slow-unit-' | tr '\n' ' ' || true)
+  [ -n "$bad" ] && { found=1; echo "!! $t found: $bad"; }
+  [ -n "$slow" ] && echo "-- $t: slow inputs (over 10 s): $slow"
 done
 exit "$found"

@@ -85,10 +85,11 @@ std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::s
     }
     // A few bytes of run-length TGA (or deflate, or JPEG) can claim any size, and decoding what the
     // data cannot hold only allocates gigabytes and spins (a 33-byte TGA claimed 2047x62975; found
-    // by fuzz_texture). Up to 16M pixels are always decoded, beyond that at most 1100 pixels per
-    // byte of file, above deflate's and JPEG's best ratios on 8-bit colour.
+    // by fuzz_texture). Up to 1M pixels are always decoded (16M still took 3 s from 72 bytes),
+    // beyond that at most 1100 pixels per byte of file, above deflate's and JPEG's best ratios on
+    // 8-bit colour.
     if (const int64_t pixels = int64_t(w) * int64_t(h);
-        pixels > std::max<int64_t>(int64_t(1) << 24, int64_t(bytes.size()) * 1100)) {
+        pixels > std::max<int64_t>(int64_t(1) << 20, int64_t(bytes.size()) * 1100)) {
         error = "image claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels from only " +
                 std::to_string(bytes.size()) + " bytes (truncated or corrupt)";
         return std::nullopt;
