@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <unistd.h>
 #include "film/io/image_io.h"
 #include "math/rng.h"
 #include "scene/loaders/read_file.h"
@@ -372,4 +373,25 @@ TEST(ImageIoErrors, ImageClaimingMorePixelsThanItsBytesCanHoldIsRefused) {
     std::string error;
     EXPECT_FALSE(decode_image(bytes, "tga", true, error));
     EXPECT_NE(error.find("image claims 2047x62975 pixels from only 32 bytes"), std::string::npos) << error;
+}
+
+// stb_image handed memcpy a null pointer for an empty first IDAT chunk (UBSan, found by
+// fuzz_texture); empty IDATs are dropped first, and a PNG with one decodes exactly as without.
+TEST(ImageIo, PngWithAnEmptyIdatChunkDecodesAsWithout) {
+    Image img(4, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 4; ++x) img.at(x, y) = Spectrum(0.2f * float(x), 0.3f * float(y), 0.5f);
+    const std::string path = (std::filesystem::temp_directory_path() / ("neumann_idat_" + std::to_string(::getpid()) + ".png")).string();
+    std::string error;
+    ASSERT_TRUE(write_image(path, img, error)) << error;
+    std::string png = *read_whole_file(path, error);
+    std::filesystem::remove(path);
+    const size_t idat = png.find("IDAT");
+    ASSERT_NE(idat, std::string::npos);
+    std::string with_empty = png;
+    with_empty.insert(idat - 4, std::string("\0\0\0\0IDAT\x35\xaf\x06\x1e", 12));
+    auto a = decode_image(png, "png", true, error), b = decode_image(with_empty, "png", true, error);
+    ASSERT_TRUE(a && b) << error;
+    ASSERT_EQ(a->pixels.size(), b->pixels.size());
+    for (size_t i = 0; i < a->pixels.size(); ++i) EXPECT_EQ(a->pixels[i].g, b->pixels[i].g);
 }

@@ -64,6 +64,31 @@ std::string check_jpeg_huffman_tables(std::string_view b) {
     return "";
 }
 
+/// stb_image copies each PNG IDAT chunk with memcpy into a buffer it allocates at the first
+/// non-empty one, so an empty first IDAT passes a null pointer to memcpy (undefined behaviour,
+/// found by fuzz_texture under UBSan). Empty IDAT chunks carry nothing, so they are dropped:
+/// returns the PNG without them, or "" when there were none (or it is not a PNG).
+std::string without_empty_png_idat(std::string_view b) {
+    static constexpr char signature[] = "\x89PNG\r\n\x1a\n";
+    if (b.size() < 8 || b.substr(0, 8) != std::string_view(signature, 8)) return "";
+    std::string out;
+    size_t kept = 8;  // bytes of b already known to be copied as they are
+    for (size_t pos = 8; pos + 12 <= b.size();) {
+        const size_t len = size_t(uint8_t(b[pos])) << 24 | size_t(uint8_t(b[pos + 1])) << 16 |
+                           size_t(uint8_t(b[pos + 2])) << 8 | uint8_t(b[pos + 3]);
+        if (len > b.size() - pos - 12) break;  // truncated: stb reports it
+        if (len == 0 && b.substr(pos + 4, 4) == "IDAT") {
+            out.append(b.substr(kept, pos - kept));
+            kept = pos + 12;
+        }
+        pos += 12 + len;
+    }
+    if (kept == 8) return "";
+    out.insert(0, b.substr(0, 8));
+    out.append(b.substr(kept));
+    return out;
+}
+
 }  // namespace
 
 std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error) {
@@ -72,6 +97,8 @@ std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::s
         error = jpeg_error;
         return std::nullopt;
     }
+    const std::string cleaned = without_empty_png_idat(bytes);
+    if (!cleaned.empty()) bytes = cleaned;
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int len = int(bytes.size());
     int w = 0, h = 0, n = 0;
