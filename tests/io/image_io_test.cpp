@@ -348,10 +348,11 @@ TEST(ImageIoErrors, ExistingFilesSurviveFailedWrites) {
 }
 
 // JPEGs whose Huffman table claims more than 256 codes made stb_image write past its table
-// (found by fuzz_texture), once inside the file and once with the table cut off by its end, where
-// stb reads zeros; they are refused before stb sees them.
+// (found by fuzz_texture): inside the file, with the table cut off by its end (where stb reads
+// zeros), and after 0xFF fill bytes before the start marker; they are refused before stb sees them.
 TEST(ImageIoErrors, JpegHuffmanTableWithTooManyCodesIsRefused) {
-    for (const char* name : {"jpeg-huffman-table-over-256-codes", "jpeg-huffman-table-cut-off-by-the-end-of-file"}) {
+    for (const char* name : {"jpeg-huffman-table-over-256-codes", "jpeg-huffman-table-cut-off-by-the-end-of-file",
+                             "jpeg-fill-bytes-before-soi-then-bad-huffman-table"}) {
         std::ifstream in(std::string(NEU_SOURCE_DIR) + "/tests/fuzz/regressions/texture/" + name, std::ios::binary);
         std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
         ASSERT_GT(bytes.size(), 1u) << name;

@@ -36,8 +36,11 @@ namespace {
 /// always followed by 0x00 (stuffing) or a restart marker, so a DHT marker there is a real one.
 /// Returns an error message, or "" when the file is not a JPEG or its tables are sound.
 std::string check_jpeg_huffman_tables(std::string_view b) {
-    if (b.size() < 2 || uint8_t(b[0]) != 0xFF || uint8_t(b[1]) != 0xD8) return "";
-    size_t pos = 2;
+    // stb, like the standard, skips any number of 0xFF fill bytes before a marker, SOI included.
+    size_t pos = 0;
+    while (pos < b.size() && uint8_t(b[pos]) == 0xFF) ++pos;
+    if (pos == 0 || pos >= b.size() || uint8_t(b[pos]) != 0xD8) return "";
+    ++pos;
     while (pos + 1 < b.size()) {
         if (uint8_t(b[pos]) != 0xFF) { ++pos; continue; }
         const uint8_t m = uint8_t(b[pos + 1]);
