@@ -17,15 +17,8 @@ targets=("$@")
 build_dir="${NEU_FUZZ_BUILD_DIR:-build-fuzz}"
 jobs="${NEU_FUZZ_JOBS:-$(nproc)}"
 
-missing=()
-for p in clang-14 libclang-rt-14-dev; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "== installing: ${missing[*]}"
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-fi
+. tools/install_missing.sh
+install_missing clang-14 libclang-rt-14-dev
 
 echo "== building the fuzz targets ($build_dir)"
 CXX=clang++-14 cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNEUMANN_FUZZ=ON \
