@@ -12,10 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static constexpr std::string_view formats[] = {"png", "jpg", "bmp", "tga", "exr"};
     const std::string_view ext = formats[(data[0] & 0x7f) % 5];
     const bool srgb = (data[0] & 0x80) != 0;
-    neumann::fuzz::decode_and_check(data + 1, size - 1, ext, srgb);
-    std::string error;
-    auto img = neumann::decode_image(std::string_view(reinterpret_cast<const char*>(data + 1), size - 1), ext, srgb, error);
-    if (img) {
+    if (auto img = neumann::fuzz::decode_and_check(data + 1, size - 1, ext, srgb)) {
         neumann::Texture t{std::move(*img), "fuzz." + std::string(ext)};
         volatile float sink = 0;
         for (float u : {0.0f, 0.5f, 0.999f, -3.25f, 7.5f})
