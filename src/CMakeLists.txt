@@ -56,5 +56,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   add_executable(neumann ${NEU_APP_SOURCES})
   target_link_libraries(neumann PRIVATE neu_integrators neumann_warnings CLI11::CLI11)
   set_target_properties(neumann PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  # `cmake --install build` puts the renderer on the PATH (default prefix /usr/local).
+  include(GNUInstallDirs)
+  install(TARGETS neumann RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -30,3 +30,11 @@ neu_add_test_folder(app neu_integrators)
 if(TARGET test_app AND TARGET neumann)
   add_dependencies(test_app neumann)
 endif()
+
+# `cmake --install` puts a working neumann under the prefix's bin/ (README, "Building by hand").
+if(TARGET neumann)
+  add_test(NAME app.InstallPutsNeumannInBin
+           COMMAND sh -c "rm -rf \"$1\" && \"$2\" --install \"$3\" --prefix \"$1\" >/dev/null && \"$1/bin/neumann\" --version"
+                   sh ${CMAKE_BINARY_DIR}/install-test ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
+  set_tests_properties(app.InstallPutsNeumannInBin PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "neumann 0\\.1\\.0")
+endif()

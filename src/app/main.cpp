@@ -6,7 +6,9 @@
 #include <atomic>
 #include <csignal>
 #include <ctime>
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "app/render_command.h"
 #include "core/fp_traps.h"
@@ -14,6 +16,7 @@
 namespace {
 
 std::atomic<bool> g_cancel{false};
+std::atomic<bool> g_rendering{false};
 std::atomic<int64_t> g_first_sigint_ns{0};
 
 int64_t monotonic_ns() {
@@ -22,13 +25,28 @@ int64_t monotonic_ns() {
     return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
+void say(const char* msg) {
+    // write(2) is async-signal-safe, stdio is not.
+    size_t n = 0;
+    while (msg[n]) ++n;
+    ssize_t w = ::write(STDERR_FILENO, msg, n);
+    (void)w;
+}
+
 extern "C" void on_sigint(int) {
-    // The first Ctrl-C finishes the current pass and writes the image. A second one, pressed at
-    // least half a second later, quits at once; copies of the first signal that arrive together
-    // (timeout(1) signals both the command and its process group) do not count as a second press.
+    // Before rendering starts nothing has been written, so Ctrl-C ends the process at once. During
+    // a render the first Ctrl-C drops the unfinished pass and writes what the finished ones made; a
+    // second one, pressed at least half a second later, quits at once. Copies of the first signal
+    // that arrive together (timeout(1) signals both the command and its process group) do not
+    // count as a second press.
+    if (!g_rendering.load()) {
+        say("\nneumann: interrupted before rendering; nothing written\n");
+        std::_Exit(130);
+    }
     const int64_t now = monotonic_ns();
     if (!g_cancel.exchange(true)) {
         g_first_sigint_ns.store(now);
+        say("\nneumann: stopping... (Ctrl-C again to quit at once)\n");
         return;
     }
     if (now - g_first_sigint_ns.load() > 500000000) std::_Exit(130);
@@ -38,7 +56,7 @@ extern "C" void on_sigint(int) {
 
 int main(int argc, char** argv) {
     using namespace neumann;
-    // Installed first so that an early Ctrl-C also ends in a clean, written image.
+    // Installed first, so that Ctrl-C at any moment follows the rules of on_sigint.
     std::signal(SIGINT, on_sigint);
     CLI::App app{"neumann: a physically based renderer"};
     app.require_subcommand(1);
@@ -50,7 +68,17 @@ int main(int argc, char** argv) {
     render->add_option("-o,--output", args.output, "Output image: .exr/.pfm (linear float), .hdr (RGBE), .png (tone-mapped sRGB)");
     render->add_option("--integrator", args.integrator, "Integrator: path, light, bdpt, ao, normals, albedo");
     render->add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
-    render->add_option("--time", args.time_s, "Time budget in seconds (whole passes)")->check(CLI::PositiveNumber);
+    render->add_option("--time", args.time_s, "Time budget in seconds of rendering (whole passes; loading not counted)")
+        ->check(CLI::Validator(
+            [](const std::string& v) -> std::string {
+                try {
+                    size_t end = 0;
+                    const double t = std::stod(v, &end);
+                    if (end == v.size() && t > 0 && std::isfinite(t)) return {};
+                } catch (const std::exception&) {}
+                return "--time must be a number of seconds > 0, got '" + v + "'";
+            },
+            "SECONDS > 0"));
     render->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
     render->add_option("--seed", args.seed, "Random seed");
     render->add_option("--max-depth", args.max_depth, "Maximum number of scattering events")->check(CLI::Range(0, 1 << 16));
@@ -83,6 +111,7 @@ int main(int argc, char** argv) {
     }
     if (*render) {
         args.cancel = &g_cancel;
+        args.rendering = &g_rendering;
         return run_render(args);
     }
     if (*info) return run_info(info_args);

@@ -15,7 +15,15 @@ std::string format_duration(double s) {
 }
 
 void ProgressBar::update(const RenderProgress& p) {
-    if (!enabled_) return;
+    if (mode_ == Mode::Off) return;
+    if (mode_ == Mode::Lines) {
+        if (p.elapsed_s - last_line_s_ < line_interval_s_) return;
+        last_line_s_ = p.elapsed_s;
+        std::fprintf(stderr, "neumann: %5.1f%%  %d spp  %.2f Msamples/s  elapsed %s  ETA %s\n", p.fraction * 100, p.spp_done,
+                     p.samples_per_second * 1e-6, format_duration(p.elapsed_s).c_str(), format_duration(p.eta_s).c_str());
+        std::fflush(stderr);
+        return;
+    }
     constexpr int width = 30;
     int filled = int(p.fraction * width + 0.5);
     std::string bar(size_t(filled), '#');
@@ -28,7 +36,7 @@ void ProgressBar::update(const RenderProgress& p) {
 }
 
 void ProgressBar::finish() {
-    if (enabled_ && drawn_) std::fprintf(stderr, "\n");
+    if (mode_ == Mode::Terminal && drawn_) std::fprintf(stderr, "\n");
     drawn_ = false;
 }
 

@@ -1,4 +1,5 @@
-// A one-line progress bar on stderr: percent, samples/s, elapsed time and ETA.
+// Progress on stderr: a one-line bar redrawn in place on a terminal, or a plain line every few
+// seconds when stderr is a file or a pipe (logs, CI, nohup): percent, samples/s, elapsed, ETA.
 #pragma once
 #include <cstdio>
 #include "integrators/integrator.h"
@@ -7,12 +8,15 @@ namespace neumann {
 
 class ProgressBar {
   public:
-    explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+    enum class Mode { Off, Terminal, Lines };
+    explicit ProgressBar(Mode mode, double line_interval_s = 3) : mode_(mode), line_interval_s_(line_interval_s) {}
     void update(const RenderProgress& p);
     void finish();
 
   private:
-    bool enabled_;
+    Mode mode_;
+    double line_interval_s_;
+    double last_line_s_ = 0;
     bool drawn_ = false;
 };
 

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -102,9 +103,17 @@ int run_render(const RenderArgs& args) {
     if (args.stats && !check_writable(*args.stats, io_error)) { print_error(io_error); return 2; }
     set_thread_count(args.threads.value_or(0));
 
+    using clock = std::chrono::steady_clock;
+    const auto load_start = clock::now();
+    if (!args.quiet) std::fprintf(stderr, "neumann: loading %s\n", args.scene.c_str());
     auto scene = load_scene(args.scene, diag, load);
     diag.print(stderr);
     if (!scene) return 2;
+    const double load_s = std::chrono::duration<double>(clock::now() - load_start).count();
+    if (!args.quiet)
+        std::fprintf(stderr, "neumann: loaded in %s: %zu triangles, %zu spheres, %zu lights; %s built in %s\n",
+                     format_duration(load_s).c_str(), scene->triangle_count(), scene->spheres.size(), scene->lights.size(),
+                     scene->accel() ? scene->accel()->name() : "no accelerator", format_duration(scene->accel_build_ms * 1e-3).c_str());
     const size_t skipped = scene->accel() ? scene->accel()->stats().skipped_triangles : 0;
     if (skipped > 0)
         std::fprintf(stderr, "%s: warning: %zu of %zu triangles are degenerate (zero area or out-of-range indices) and were skipped\n",
@@ -143,11 +152,18 @@ int run_render(const RenderArgs& args) {
         }
         opt.write_strategies_dir = *args.write_strategies;
     }
-    ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO));
+    ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
+                               : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
     opt.progress = [&](const RenderProgress& p) { bar.update(p); };
 
+    if (args.rendering) args.rendering->store(true);
     RenderResult result = integrator->render(*scene, opt);
     bar.finish();
+    if (result.cancelled && result.spp == 0) {
+        // Nothing finished: an image of zeros would only replace whatever the user has.
+        std::fprintf(stderr, "neumann: interrupted before the first pass finished; nothing written\n");
+        return 130;
+    }
     if (result.cancelled && !args.quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
@@ -169,15 +185,15 @@ int run_render(const RenderArgs& args) {
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {
-        std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s, %.2f Msamples/s, %.2f Mrays/s)\n",
+        std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s rendering after %s loading, %.2f Msamples/s, %.2f Mrays/s)\n",
                      fs::absolute(output).string().c_str(), scene->camera.width(), scene->camera.height(),
-                     integrator->name(), result.spp, format_duration(result.seconds).c_str(), sps * 1e-6,
-                     result.seconds > 0 ? double(result.rays) / result.seconds * 1e-6 : 0.0);
+                     integrator->name(), result.spp, format_duration(result.seconds).c_str(), format_duration(load_s).c_str(),
+                     sps * 1e-6, result.seconds > 0 ? double(result.rays) / result.seconds * 1e-6 : 0.0);
         if (result.invalid_samples > 0)
             std::fprintf(stderr, "neumann: warning: %llu invalid (NaN/inf/negative) samples were discarded\n",
                          static_cast<unsigned long long>(result.invalid_samples));
     }
-    return 0;
+    return result.cancelled ? 130 : 0;  // 130: interrupted, as shells report SIGINT
 }
 
 int run_info(const InfoArgs& args) {

@@ -1,5 +1,5 @@
 // The two commands of the neumann executable; each returns the process exit code
-// (0 success, 1 failure while rendering or writing, 2 bad input).
+// (0 success, 1 failure while rendering or writing, 2 bad input, 130 interrupted by Ctrl-C).
 #pragma once
 #include <atomic>
 #include <cstdint>
@@ -16,7 +16,8 @@ struct RenderArgs {
     std::optional<uint64_t> seed;
     std::optional<double> time_s;
     bool quiet = false;
-    const std::atomic<bool>* cancel = nullptr;
+    const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
+    std::atomic<bool>* rendering = nullptr;      // set once loading is over and rendering begins
 };
 
 struct InfoArgs {

@@ -3,17 +3,32 @@
 namespace neumann {
 
 Film::Film(int width, int height)
-    : width_(width), height_(height), pixels_(size_t(width) * size_t(height)),
-      splat_(new std::atomic<float>[size_t(width) * size_t(height) * 3]) {
-    for (size_t i = 0; i < size_t(width) * size_t(height) * 3; ++i) splat_[i].store(0, std::memory_order_relaxed);
-}
+    : width_(width), height_(height), pixels_(size_t(width) * size_t(height)) {}
 
 void Film::add_splat(Vec2f raster, const Spectrum& v) {
-    int x = int(raster.x), y = int(raster.y);
-    if (x < 0 || y < 0 || x >= width_ || y >= height_) return;
-    size_t i = (size_t(y) * size_t(width_) + size_t(x)) * 3;
-    for (int c = 0; c < 3; ++c) splat_[i + size_t(c)].fetch_add(v[c], std::memory_order_relaxed);
-    has_splats_.store(true, std::memory_order_relaxed);
+    if (!(raster.x >= 0) || !(raster.y >= 0)) return;  // also rejects NaN
+    const int x = int(raster.x), y = int(raster.y);
+    if (x >= width_ || y >= height_) return;
+    const float c[3] = {v.r, v.g, v.b};
+    add_splat(size_t(y) * size_t(width_) + size_t(x), c);
+}
+
+void Film::save_rect(int x0, int y0, int x1, int y1) {
+    if (saved_.size() != pixels_.size()) return;
+    for (int y = y0; y < y1; ++y) {
+        const size_t row = size_t(y) * size_t(width_);
+        std::copy(pixels_.begin() + ptrdiff_t(row + size_t(x0)), pixels_.begin() + ptrdiff_t(row + size_t(x1)),
+                  saved_.begin() + ptrdiff_t(row + size_t(x0)));
+    }
+}
+
+void Film::restore_rect(int x0, int y0, int x1, int y1) {
+    if (saved_.size() != pixels_.size()) return;
+    for (int y = y0; y < y1; ++y) {
+        const size_t row = size_t(y) * size_t(width_);
+        std::copy(saved_.begin() + ptrdiff_t(row + size_t(x0)), saved_.begin() + ptrdiff_t(row + size_t(x1)),
+                  pixels_.begin() + ptrdiff_t(row + size_t(x0)));
+    }
 }
 
 Image Film::develop(double splat_samples_per_pixel) const {
@@ -26,7 +41,8 @@ Image Film::develop(double splat_samples_per_pixel) const {
             Spectrum c;
             if (p.weight > 0)
                 c = Spectrum(float(p.sum[0] / p.weight), float(p.sum[1] / p.weight), float(p.sum[2] / p.weight));
-            for (int k = 0; k < 3; ++k) c[k] += float(double(splat_[i * 3 + size_t(k)].load(std::memory_order_relaxed)) * splat_scale);
+            if (!splat_.empty())
+                for (int k = 0; k < 3; ++k) c[k] += float(splat_[i * 3 + size_t(k)] * splat_scale);
             img.at(x, y) = c;
         }
     return img;

@@ -1,7 +1,6 @@
 // The film: per-pixel weighted sums of camera-path estimates, plus a splat buffer for
 // contributions that land on arbitrary pixels (light tracing, BDPT t = 1, VCM).
 #pragma once
-#include <atomic>
 #include <memory>
 #include <vector>
 #include "film/image.h"
@@ -23,19 +22,45 @@ class Film {
         p.sum[2] += double(L.b) * weight;
         p.weight += weight;
     }
-    /// Adds a contribution at a continuous raster position; safe from any thread.
+    /// Adds a contribution at a continuous raster position (dropped outside the film). Not
+    /// thread-safe: render passes record splats and apply them in a fixed order once the pass has
+    /// finished (integrators/splat_recorder.h), so that the sums never depend on the threads.
     void add_splat(Vec2f raster, const Spectrum& v);
+    /// The same for a pixel index y * width + x that is known to be inside.
+    void add_splat(size_t pixel, const float v[3]) {
+        if (splat_.empty()) splat_.assign(pixels_.size() * 3, 0.0);  // only films that get splats pay for them
+        double* s = &splat_[pixel * 3];
+        s[0] += double(v[0]);
+        s[1] += double(v[1]);
+        s[2] += double(v[2]);
+        has_splats_ = true;
+    }
+
+    /// Copies the pixel sums of the rectangle [x0, x1) x [y0, y1) aside; restore_rect puts them
+    /// back. A pass that is interrupted restores the tiles it had touched, so that it leaves no trace.
+    /// Call enable_saves() once first; then threads may save and restore disjoint rectangles.
+    void enable_saves() { saved_.resize(pixels_.size()); }
+    void save_rect(int x0, int y0, int x1, int y1);
+    void restore_rect(int x0, int y0, int x1, int y1);
+    /// The same for the whole splat buffer.
+    void save_splats() { saved_splat_ = splat_; }
+    void restore_splats() {
+        splat_ = saved_splat_;
+        has_splats_ = !splat_.empty();
+    }
 
     /// The current estimate: weighted pixel means plus splats divided by splat_samples_per_pixel.
     Image develop(double splat_samples_per_pixel = 1) const;
-    bool has_splats() const { return has_splats_.load(std::memory_order_relaxed); }
+    bool has_splats() const { return has_splats_; }
 
   private:
     struct Pixel { double sum[3] = {0, 0, 0}; double weight = 0; };
     int width_, height_;
     std::vector<Pixel> pixels_;
-    std::unique_ptr<std::atomic<float>[]> splat_;
-    std::atomic<bool> has_splats_{false};
+    std::vector<Pixel> saved_;   // save_rect's copies (allocated by enable_saves)
+    std::vector<double> splat_;  // 3 per pixel, allocated by the first splat
+    std::vector<double> saved_splat_;
+    bool has_splats_ = false;
 };
 
 }  // namespace neumann

@@ -8,6 +8,7 @@
 #include "film/film.h"
 #include "film/filter.h"
 #include "film/io/image_io.h"
+#include "integrators/splat_recorder.h"
 
 namespace neumann {
 
@@ -319,11 +320,17 @@ struct BdptIntegrator::StrategyFilms {
         s_of.push_back(s);
         t_of.push_back(t);
     }
-    void record(int s, int t, Vec2f raster, const Spectrum& L, float w) {
+    /// Splat targets: the weighted film of slot i is target 1 + 2i, the unweighted one 2 + 2i.
+    std::vector<Film*> films() const {
+        std::vector<Film*> f;
+        for (size_t i = 0; i < weighted.size(); ++i) { f.push_back(weighted[i].get()); f.push_back(unweighted[i].get()); }
+        return f;
+    }
+    void record(SplatRecorder& splats, int s, int t, Vec2f raster, const Spectrum& L, float w) const {
         int i = index[size_t(s * stride + t)];
         if (i < 0) return;
-        weighted[size_t(i)]->add_splat(raster, L * w);
-        unweighted[size_t(i)]->add_splat(raster, L);
+        splats.add(raster, L * w, uint32_t(1 + 2 * i));
+        splats.add(raster, L, uint32_t(2 + 2 * i));
     }
 };
 
@@ -360,11 +367,15 @@ Spectrum BdptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
             Spectrum cw = c * w;
             if (!cw.is_valid() || !c.is_valid()) { ++ctx.counters.invalid; continue; }
             if (t == 1) { c = c * test_hooks.splat_scale; cw = cw * test_hooks.splat_scale; }
-            if (strategy_films_) strategy_films_->record(s, t, t == 1 ? raster : pixel_centre, c, w);
-            if (t == 1) ctx.film.add_splat(raster, cw);
+            if (strategy_films_) strategy_films_->record(ctx.splats, s, t, t == 1 ? raster : pixel_centre, c, w);
+            if (t == 1) ctx.splats.add(raster, cw);
             else L += cw;
         }
     return L;
+}
+
+std::vector<Film*> BdptIntegrator::extra_splat_films() const {
+    return strategy_films_ ? strategy_films_->films() : std::vector<Film*>{};
 }
 
 RenderResult BdptIntegrator::render_with_strategies(const Scene& scene, const RenderOptions& options,

@@ -67,6 +67,7 @@ class BdptIntegrator : public PixelIntegrator {
   protected:
     Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override { return {}; }
     Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const override;
+    std::vector<Film*> extra_splat_films() const override;
 
   private:
     struct StrategyFilms;

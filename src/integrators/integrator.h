@@ -24,7 +24,8 @@ struct RenderOptions {
     double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
     uint64_t seed = 1;
     int max_depth = 8;            // scattering events (0 = emitters seen directly)
-    const std::atomic<bool>* cancel = nullptr;   // checked between passes
+    const std::atomic<bool>* cancel = nullptr;   // checked per pixel; an interrupted pass is dropped
+    int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
     std::string write_strategies_dir;  // bdpt: also write each (s, t) strategy's image here ("" = no)
 };
@@ -36,7 +37,7 @@ struct RenderResult {
     uint64_t rays = 0;            // closest-hit and shadow rays traced
     uint64_t samples = 0;         // camera samples (pixels x spp)
     uint64_t invalid_samples = 0; // NaN, infinite or negative estimates rejected before the film
-    bool cancelled = false;
+    bool cancelled = false;       // stopped by options.cancel (the image holds the finished passes)
 };
 
 class Integrator {

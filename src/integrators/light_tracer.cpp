@@ -2,7 +2,7 @@
 // of docs/bdpt.md, unweighted) and splatted.
 #include "integrators/light_tracer.h"
 
-#include "film/film.h"
+#include "integrators/splat_recorder.h"
 
 namespace neumann {
 
@@ -22,7 +22,7 @@ Spectrum LightTracerIntegrator::sample_pixel(int x, int y, int index, Sampler& s
         Spectrum c = connect_bdpt(scene, lig, {}, s, 1, rng, raster, w, ctx.counters.rays, nullptr, false);
         if (c.is_black()) continue;
         if (!c.is_valid()) { ++ctx.counters.invalid; continue; }
-        ctx.film.add_splat(raster, c * test_hooks.splat_scale);
+        ctx.splats.add(raster, c * test_hooks.splat_scale);
     }
     return Spectrum(0.0f);
 }

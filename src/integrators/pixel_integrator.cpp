@@ -1,10 +1,12 @@
 #include "integrators/pixel_integrator.h"
 
 #include <chrono>
+#include <mutex>
 
 #include "core/parallel.h"
 #include "film/film.h"
 #include "film/filter.h"
+#include "integrators/splat_recorder.h"
 
 namespace neumann {
 
@@ -20,24 +22,49 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
+    auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
 
     const int width = scene.camera.width(), height = scene.camera.height();
     constexpr int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
+    const int64_t tile_count = int64_t(tiles_x) * tiles_y;
     const bool timed = options.time_budget_s > 0;
     const int spp_target = options.spp > 0 ? options.spp : (timed ? (1 << 30) : 1);
+    const int sampler_spp = spp_target == (1 << 30) ? 1024 : spp_target;
 
     Film film(width, height);
+    film.enable_saves();
+    std::vector<Film*> films{&film};
+    for (Film* f : extra_splat_films()) films.push_back(f);
     const PixelFilter filter(scene.settings.filter);
     std::vector<PathCounters> counters(size_t(max_thread_index()) + 1);
+    std::vector<SplatRecorder> splats{static_cast<size_t>(tile_count)};
+    std::vector<uint8_t> touched(static_cast<size_t>(tile_count), uint8_t(0));
     RenderResult result;
     int spp_done = 0;
     int pass_spp = 1;
     double last_pass_s = 0;
 
+    // Progress, also from inside long passes (a tile that finishes reports when a second has passed).
+    std::mutex progress_mutex;
+    double last_report_s = -1;
+    auto report = [&](double spp_progress) {
+        if (!options.progress) return;
+        RenderProgress p;
+        p.elapsed_s = elapsed();
+        p.spp_done = spp_done;
+        p.samples_per_second = spp_progress * width * height / std::max(p.elapsed_s, 1e-9);
+        double f_spp = options.spp > 0 ? spp_progress / options.spp : 0;
+        double f_time = timed ? p.elapsed_s / options.time_budget_s : 0;
+        p.fraction = std::min(1.0, std::max(f_spp, f_time));
+        p.eta_s = p.fraction > 0 ? p.elapsed_s * (1 - p.fraction) / p.fraction : 0;
+        last_report_s = p.elapsed_s;
+        options.progress(p);
+    };
+
     while (spp_done < spp_target) {
-        if (options.cancel && options.cancel->load()) { result.cancelled = true; break; }
-        int n = std::min(pass_spp, spp_target - spp_done);
+        if (cancelled()) { result.cancelled = true; break; }
+        int n = std::min({pass_spp, spp_target - spp_done, std::max(1, options.max_pass_spp)});
         if (timed && spp_done > 0) {
             // Finish whole passes only: start this one when it is predicted to end inside the budget.
             double per_sample = last_pass_s / double(std::max(1, pass_spp));
@@ -48,39 +75,92 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         }
         const int first = spp_done;
         const auto pass_start = clock::now();
-        parallel_for(0, int64_t(tiles_x) * tiles_y, [&](int64_t t) {
+        std::fill(touched.begin(), touched.end(), uint8_t(0));
+        for (Film* f : films) f->save_splats();
+        // Tiles are handed out in order. With one sample per pixel in the pass (large images),
+        // each tile's splats are applied as soon as every tile before it is done, so the memory
+        // they take stays small; with more, the order (sample, tile, pixel) needs the whole pass.
+        const bool apply_as_tiles_finish = n == 1;
+        std::atomic<int64_t> next_tile{0}, tiles_done{0};
+        std::atomic<bool> interrupted{false};
+        std::mutex apply_mutex;
+        std::vector<uint8_t> finished(size_t(tile_count), uint8_t(0));
+        int64_t applied = 0;
+        auto render_tile = [&](int64_t t) {
             PathCounters& c = counters[size_t(this_thread_index())];
-            const int sampler_spp = spp_target == (1 << 30) ? 1024 : spp_target;
-            Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
-            PixelContext ctx{scene, options, filter, film, c, sampler_spp};
             const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
-            for (int y = y0; y < std::min(y0 + tile, height); ++y)
-                for (int x = x0; x < std::min(x0 + tile, width); ++x)
+            const int x1 = std::min(x0 + tile, width), y1 = std::min(y0 + tile, height);
+            SplatRecorder& rec = splats[size_t(t)];
+            rec.begin(width, height, (x1 - x0) * (y1 - y0), n);
+            film.save_rect(x0, y0, x1, y1);
+            touched[size_t(t)] = 1;
+            Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
+            PixelContext ctx{scene, options, filter, rec, c, sampler_spp};
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    // Checked per pixel, so that Ctrl-C is answered within a fraction of a second
+                    // at any resolution; the unfinished pass is then dropped as a whole.
+                    if (cancelled()) { interrupted.store(true, std::memory_order_relaxed); return; }
                     for (int s = first; s < first + n; ++s) {
+                        rec.next_sample();
                         sampler.start_pixel_sample(x, y, s);
                         Spectrum L = sample_pixel(x, y, s, sampler, ctx);
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
                         film.add_sample(x, y, L);
                     }
+                }
+            rec.finish();
+            if (apply_as_tiles_finish) {
+                std::lock_guard<std::mutex> lock(apply_mutex);
+                finished[size_t(t)] = 1;
+                for (; applied < tile_count && finished[size_t(applied)]; ++applied) {
+                    splats[size_t(applied)].apply_sample(0, films.data(), films.size());
+                    splats[size_t(applied)].release();
+                }
+            }
+            const int64_t done = tiles_done.fetch_add(1) + 1;
+            if (options.progress && progress_mutex.try_lock()) {
+                std::lock_guard<std::mutex> lock(progress_mutex, std::adopt_lock);
+                if (elapsed() - last_report_s >= 1.0) report(first + double(n) * double(done) / double(tile_count));
+            }
+        };
+        parallel_for(0, thread_count(), [&](int64_t) {
+            for (;;) {
+                if (interrupted.load(std::memory_order_relaxed)) return;
+                const int64_t t = next_tile.fetch_add(1);
+                if (t >= tile_count) return;
+                render_tile(t);
+            }
         });
+        if (interrupted.load()) {
+            // Leave the films as the last finished pass left them.
+            for (int64_t t = 0; t < tile_count; ++t) {
+                splats[size_t(t)].release();
+                if (!touched[size_t(t)]) continue;
+                const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
+                film.restore_rect(x0, y0, std::min(x0 + tile, width), std::min(y0 + tile, height));
+            }
+            for (Film* f : films) f->restore_splats();
+            result.cancelled = true;
+            break;
+        }
+        if (!apply_as_tiles_finish) {
+            // Splats in the fixed order (sample, tile, pixel, creation); see splat_recorder.h.
+            bool any_splats = false;
+            for (const SplatRecorder& rec : splats) any_splats |= !rec.empty();
+            if (any_splats)
+                for (int s = 0; s < n; ++s)
+                    for (const SplatRecorder& rec : splats)
+                        if (!rec.empty()) rec.apply_sample(s, films.data(), films.size());
+        }
         last_pass_s = std::chrono::duration<double>(clock::now() - pass_start).count();
         last_pass_s = std::max(last_pass_s, 1e-6);
         spp_done += n;
         pass_spp = n;
-        // Grow passes towards ~0.5 s each: responsive to Ctrl-C, cheap in overhead.
+        // Grow passes towards ~0.5 s each: cheap in overhead, and the time budget stays accurate.
         if (last_pass_s < 0.25) pass_spp = std::min(pass_spp * 2, 4096);
         else if (last_pass_s > 1.0 && pass_spp > 1) pass_spp = std::max(1, pass_spp / 2);
-        if (options.progress) {
-            RenderProgress p;
-            p.elapsed_s = elapsed();
-            p.spp_done = spp_done;
-            p.samples_per_second = double(spp_done) * width * height / std::max(p.elapsed_s, 1e-9);
-            double f_spp = options.spp > 0 ? double(spp_done) / options.spp : 0;
-            double f_time = timed ? p.elapsed_s / options.time_budget_s : 0;
-            p.fraction = std::min(1.0, std::max(f_spp, f_time));
-            p.eta_s = p.fraction > 0 ? p.elapsed_s * (1 - p.fraction) / p.fraction : 0;
-            options.progress(p);
-        }
+        report(double(spp_done));
     }
 
     result.image = film.develop(std::max(spp_done, 1));  // splats: divided by the passes' samples per pixel

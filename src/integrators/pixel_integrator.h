@@ -8,6 +8,7 @@ namespace neumann {
 
 class Film;
 class PixelFilter;
+class SplatRecorder;
 
 /// Per-thread counters, padded to avoid false sharing.
 struct alignas(64) PathCounters {
@@ -15,13 +16,13 @@ struct alignas(64) PathCounters {
     uint64_t invalid = 0;
 };
 
-/// What one pixel sample may touch besides its own sampler: the film (for splats, which develop
-/// divided by the samples per pixel done) and the settings of the render.
+/// What one pixel sample may touch besides its own sampler: the splat recorder of its tile (splats
+/// develop divided by the samples per pixel done) and the settings of the render.
 struct PixelContext {
     const Scene& scene;
     const RenderOptions& options;
     const PixelFilter& filter;
-    Film& film;
+    SplatRecorder& splats;
     PathCounters& counters;
     int sampler_spp;   // the samples per pixel the pixel sampler was built for
 };
@@ -35,6 +36,10 @@ class PixelIntegrator : public Integrator {
     /// default generates the camera ray through a filter-distributed point and calls Li; light-path
     /// integrators override it and splat into ctx.film.
     virtual Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const;
+
+    /// Extra films that splats may target (SplatRecorder::add's target i + 1 is films[i]); they are
+    /// filled in the same fixed order as the image. Asked once per render.
+    virtual std::vector<Film*> extra_splat_films() const { return {}; }
 
     /// Radiance estimate along a camera ray (not yet divided by anything: one sample).
     virtual Spectrum Li(const Scene& scene, const Ray& ray, Sampler& sampler, const RenderOptions& options,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -101,19 +102,89 @@ TEST(Cli, TimeBudgetStopsAndWritesAValidImage) {
     EXPECT_EQ(s.find("\"spp\": 0"), std::string::npos) << s;
 }
 
-TEST(Cli, CtrlCWritesTheImageRenderedSoFar) {
+TEST(Cli, CtrlCWritesTheImageRenderedSoFarAndExits130) {
     fs::path out = scratch("interrupted.pfm");
     fs::remove(out);
     // timeout sends SIGINT after 2 s; the render would otherwise take minutes.
-    int status = std::system(("timeout -s INT 2 " + exe + " render " + scenes + "/cornell-box.json -o " + out.string() +
+    int status = std::system(("timeout --preserve-status -s INT 2 " + exe + " render " + scenes + "/cornell-box.json -o " + out.string() +
                               " --spp 100000 --resolution 64x64 -q 2>/dev/null").c_str());
-    (void)status;
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130) << "an interrupted render is not a success";
     neumann::Diagnostics diag;
     auto img = neumann::read_image(out.string(), diag);
     ASSERT_TRUE(img) << "no valid image after Ctrl-C: " << diag.to_string();
     double sum = 0;
     for (const auto& p : img->pixels) sum += p.average();
     EXPECT_GT(sum, 0);
+}
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+TEST(Cli, CtrlCBeforeAnyPassFinishedStopsAtOnceAndKeepsTheExistingFile) {
+    // One BDPT pass at 1024x1024 takes far longer than the test: Ctrl-C must be answered inside
+    // the pass, and with no pass finished nothing may replace the file already there.
+    fs::path out = scratch("precious.png");
+    std::ofstream(out) << "precious";
+    const auto t0 = std::chrono::steady_clock::now();
+    int status = std::system(("timeout --preserve-status -s INT 1 " + exe + " render " + scenes + "/cornell-box.json -o " + out.string() +
+                              " --integrator bdpt --resolution 1024x1024 --spp 64 2> " + scratch("stop.err").string())
+                                 .c_str());
+    const double s = seconds_since(t0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    // About a second on an idle machine; the margin is for a loaded one.
+    EXPECT_LT(s, 1 + 2.5) << "Ctrl-C took " << s - 1 << " s to stop the render";
+    EXPECT_EQ(slurp(out), "precious");
+    const std::string err = slurp(scratch("stop.err"));
+    EXPECT_NE(err.find("stopping"), std::string::npos) << err;
+    EXPECT_NE(err.find("nothing written"), std::string::npos) << err;
+}
+
+TEST(Cli, CtrlCWhileLoadingKeepsTheExistingFile) {
+    const char* env = std::getenv("NEU_SCENES_DIR");
+    const fs::path dragon = fs::path(env ? env : std::string(NEU_SOURCE_DIR) + "/../shared/scenes") / "dragon";
+    if (!fs::exists(dragon)) GTEST_SKIP() << "no " << dragon << " (set NEU_SCENES_DIR): the dragon is what loads slowly";
+    fs::path out = scratch("dragon.png");
+    std::ofstream(out) << "precious";
+    // The dragon takes seconds to load and build; Ctrl-C after half a second lands in that.
+    const auto t0 = std::chrono::steady_clock::now();
+    int status = std::system(("timeout --preserve-status -s INT 0.5 " + exe + " render " + scenes + "/dragon.json -o " + out.string() +
+                              " --spp 1 2> " + scratch("load.err").string()).c_str());
+    const double s = seconds_since(t0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_LT(s, 2.0);
+    EXPECT_EQ(slurp(out), "precious");
+    EXPECT_NE(slurp(scratch("load.err")).find("nothing written"), std::string::npos);
+}
+
+TEST(Cli, TimeMustBePositive) {
+    for (const char* t : {"-1", "0", "nan", "abc"}) {
+        CliRun r = run("render " + scenes + "/cornell-box.json --time " + std::string(t) + " -q");
+        EXPECT_EQ(r.code, 2) << t;
+        EXPECT_NE(r.err.find("must be a number of seconds > 0"), std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find("79769"), std::string::npos) << "no 309-digit limit: " << r.err;
+    }
+}
+
+TEST(Cli, ProgressLinesWhenStderrIsNotATerminal) {
+    fs::path out = scratch("progress.pfm");
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --time 4 --resolution 64x64");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("neumann: loading "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("neumann: loaded in "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("% "), std::string::npos) << "no progress line: " << r.err;
+    EXPECT_NE(r.err.find("Msamples/s  elapsed"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << "a file gets lines, not a redrawn bar";
+    EXPECT_NE(r.err.find(" s loading, "), std::string::npos) << "the summary says how long loading took: " << r.err;
+    // --quiet silences all of it.
+    r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --spp 1 --resolution 16x16 -q");
+    EXPECT_EQ(r.code, 0);
+    EXPECT_EQ(r.err, "");
 }
 
 TEST(Cli, InfoDescribesTheScene) {

@@ -1,10 +1,53 @@
-// The same seed gives a bit-identical image whatever the thread count (TESTING.md F4).
+// The same seed gives a bit-identical image whatever the thread count, the split of the samples
+// into passes, and on every rerun, for every integrator, splats included (TESTING.md F4); an
+// interrupted pass leaves no trace in the image.
+#include <thread>
+
 #include "render_helpers.h"
 
 using namespace neumann;
 using namespace neumann::test;
 
-TEST(Determinism, OneAndTwoThreadsGiveIdenticalImages) {
+namespace {
+
+// Diffuse floor, a glass and a diffuse sphere, an area light and a point light: every integrator
+// splats or gathers something in most pixels.
+const char* kScene = R"({
+  "camera": {"position": [0, 1, 3], "look_at": [0, 0.3, 0], "fov": 40, "resolution": [24, 20]},
+  "sampler": {"type": "independent"},
+  "materials": {"m": {"type": "diffuse", "albedo": 0.7}, "g": {"type": "dielectric", "ior": 1.5}},
+  "shapes": [{"type": "quad", "material": "m", "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
+             {"type": "sphere", "center": [-0.5, 0.4, 0], "radius": 0.4, "material": "m"},
+             {"type": "sphere", "center": [0.5, 0.4, 0.2], "radius": 0.35, "material": "g"},
+             {"type": "quad", "material": "m", "emission": 4,
+              "vertices": [[-0.3, 2, -0.3], [0.3, 2, -0.3], [0.3, 2, 0.3], [-0.3, 2, 0.3]]}],
+  "lights": [{"type": "point", "position": [0.5, 1.5, 0.5], "intensity": 3}]})";
+
+size_t differing_pixels(const Image& a, const Image& b) {
+    EXPECT_EQ(a.pixels.size(), b.pixels.size());
+    size_t n = 0;
+    for (size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i) n += !(a.pixels[i] == b.pixels[i]);
+    return n;
+}
+
+RenderResult render_with(const Scene& scene, const std::string& name, int spp, uint64_t seed, int threads,
+                         int max_pass_spp = 4096) {
+    auto integ = make_integrator(name);
+    EXPECT_TRUE(integ) << name;
+    RenderOptions opt;
+    opt.spp = spp;
+    opt.seed = seed;
+    opt.max_depth = 5;
+    opt.max_pass_spp = max_pass_spp;
+    set_thread_count(threads);
+    RenderResult r = integ->render(scene, opt);
+    set_thread_count(0);
+    return r;
+}
+
+}  // namespace
+
+TEST(Determinism, CornellBoxPathTracingIsIndependentOfThreads) {
     Diagnostics diag;
     auto scene = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/cornell-box.json", diag);
     ASSERT_TRUE(scene) << diag.to_string();
@@ -17,45 +60,72 @@ TEST(Determinism, OneAndTwoThreadsGiveIdenticalImages) {
     set_thread_count(2);
     RenderResult b = render(*scene, "path", 8, 7, 8);
     set_thread_count(0);
-    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
-    size_t differing = 0;
-    for (size_t i = 0; i < a.image.pixels.size(); ++i)
-        if (!(a.image.pixels[i] == b.image.pixels[i])) ++differing;
-    EXPECT_EQ(differing, 0u);
+    EXPECT_EQ(differing_pixels(a.image, b.image), 0u);
     // And a different seed does change it (the test would pass trivially on a black image).
     RenderResult c = render(*scene, "path", 8, 8, 8);
-    size_t changed = 0;
-    for (size_t i = 0; i < a.image.pixels.size(); ++i)
-        if (!(a.image.pixels[i] == c.image.pixels[i])) ++changed;
-    EXPECT_GT(changed, a.image.pixels.size() / 2);
+    EXPECT_GT(differing_pixels(a.image, c.image), a.image.pixels.size() / 2);
 }
 
-TEST(Determinism, BidirectionalImagesDoNotDependOnTheThreadCount) {
-    // Light paths are keyed by (seed, pass, index), never by thread; only the order of the atomic
-    // splat additions changes, which moves the last bits of splatted pixels.
-    auto scene = scene_from_json(R"({
-      "camera": {"position": [0, 1, 3], "look_at": [0, 0.3, 0], "fov": 40, "resolution": [24, 24]},
-      "materials": {"m": {"type": "diffuse", "albedo": 0.7}},
-      "shapes": [{"type": "quad", "material": "m", "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
-                 {"type": "sphere", "center": [0, 0.4, 0], "radius": 0.4, "material": "m"}],
-      "lights": [{"type": "point", "position": [0.5, 1.5, 0.5], "intensity": 3}]})");
+class EveryIntegrator : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryIntegrator, BitIdenticalForAnyThreadCountPassSplitAndRerun) {
+    auto scene = scene_from_json(kScene);
     ASSERT_TRUE(scene);
-    for (const char* name : {"light", "bdpt"}) {
-        set_thread_count(1);
-        RenderResult a = render(*scene, name, 8, 3, 4);
-        set_thread_count(2);
-        RenderResult b = render(*scene, name, 8, 3, 4);
-        set_thread_count(0);
-        double max_rel = 0;
-        for (size_t i = 0; i < a.image.pixels.size(); ++i)
-            for (int c = 0; c < 3; ++c) {
-                double x = a.image.pixels[i][c], y = b.image.pixels[i][c];
-                max_rel = std::max(max_rel, std::abs(x - y) / std::max(1e-6, std::abs(x)));
-            }
-        EXPECT_LT(max_rel, 1e-4) << name;
-        RenderResult c = render(*scene, name, 8, 4, 4);
-        size_t changed = 0;
-        for (size_t i = 0; i < a.image.pixels.size(); ++i) changed += !(a.image.pixels[i] == c.image.pixels[i]);
-        EXPECT_GT(changed, a.image.pixels.size() / 2) << name << ": another seed must change the image";
+    const std::string name = GetParam();
+    const RenderResult ref = render_with(*scene, name, 6, 3, 1);
+    double sum = 0;
+    for (const Spectrum& p : ref.image.pixels) sum += p.average();
+    ASSERT_GT(sum, 0) << name << ": a black image proves nothing";
+    for (int threads : {2, 3, 2})  // 2 twice: a rerun with the same thread count
+        EXPECT_EQ(differing_pixels(ref.image, render_with(*scene, name, 6, 3, threads).image), 0u)
+            << name << " with " << threads << " threads";
+    // One sample per pass instead of passes that grow: the splats' order is fixed by the samples.
+    EXPECT_EQ(differing_pixels(ref.image, render_with(*scene, name, 6, 3, 2, 1).image), 0u) << name << ", passes of 1 spp";
+    // Another seed changes the image: almost everywhere for the transport integrators, along
+    // edges (where the pixel's samples straddle two surfaces) for the first-hit debug views.
+    const bool transport = name == "path" || name == "light" || name == "bdpt";
+    EXPECT_GT(differing_pixels(ref.image, render_with(*scene, name, 6, 4, 2).image), transport ? ref.image.pixels.size() / 4 : 10)
+        << name << ": another seed must change the image";
+}
+
+INSTANTIATE_TEST_SUITE_P(All, EveryIntegrator, ::testing::ValuesIn(integrator_names()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+// Ctrl-C in the middle of a pass: the render stops within a fraction of a second and its image is
+// exactly the one of the passes that had finished, as if it had been asked for that many samples.
+TEST(Cancellation, StopsInsideAPassAndDropsIt) {
+    auto scene = scene_from_json(kScene);
+    ASSERT_TRUE(scene);
+    CameraDesc d = scene->camera.desc();
+    d.width = 1024;
+    d.height = 1024;  // one pass of BDPT takes seconds here
+    scene->camera = Camera(d);
+    for (const char* name : {"bdpt", "path", "light"}) {
+        auto integ = make_integrator(name);
+        std::atomic<bool> cancel{false};
+        RenderOptions opt;
+        opt.spp = 1 << 20;
+        opt.seed = 5;
+        opt.max_depth = 5;
+        opt.cancel = &cancel;
+        std::thread stopper([&] {
+            std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+            cancel.store(true);
+        });
+        const auto t0 = std::chrono::steady_clock::now();
+        RenderResult r = integ->render(*scene, opt);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        stopper.join();
+        EXPECT_TRUE(r.cancelled) << name;
+        EXPECT_LT(s, 1.5 + 1.0) << name << ": Ctrl-C must be answered within about a second";
+        // The finished passes alone, rendered again without interruption, give the same bits.
+        if (r.spp > 0) {
+            opt.cancel = nullptr;
+            opt.spp = r.spp;
+            RenderResult straight = integ->render(*scene, opt);
+            EXPECT_EQ(differing_pixels(r.image, straight.image), 0u) << name << " after " << r.spp << " spp";
+        } else {
+            for (const Spectrum& p : r.image.pixels) ASSERT_TRUE(p == Spectrum(0.0f)) << name;
+        }
     }
 }

@@ -1,0 +1,67 @@
+// Splats made by one tile of a render pass, kept in the order they were made and applied to the
+// films only when the whole pass has finished, in an order fixed by the samples alone: by sample
+// index, then tile, then pixel, then creation. A pass's samples are exactly the indices
+// [first, first + n), so this order is the same for any split of the samples into passes and any
+// thread count: splatted images are bit-identical, and an interrupted pass is dropped by not
+// applying it.
+#pragma once
+#include <cstdint>
+#include <vector>
+#include "film/film.h"
+
+namespace neumann {
+
+class SplatRecorder {
+  public:
+    /// Starts recording a tile of `pixels` pixels with `samples` samples each, for films of this size.
+    void begin(int width, int height, int pixels, int samples) {
+        width_ = width;
+        height_ = height;
+        samples_ = samples;
+        entries_.clear();
+        starts_.clear();
+        starts_.reserve(size_t(pixels) * size_t(samples) + 1);
+    }
+    /// Called before each (pixel, sample) of the tile, in the tile's loop order (pixel-major).
+    void next_sample() { starts_.push_back(uint32_t(entries_.size())); }
+    /// A contribution at a raster position on film `target` (0 = the image; others are extra films
+    /// an integrator registers, such as BDPT's per-strategy images). Dropped outside the film.
+    void add(Vec2f raster, const Spectrum& v, uint32_t target = 0) {
+        if (!(raster.x >= 0) || !(raster.y >= 0)) return;  // also rejects NaN
+        const int x = int(raster.x), y = int(raster.y);
+        if (x >= width_ || y >= height_) return;
+        entries_.push_back({target, uint32_t(y) * uint32_t(width_) + uint32_t(x), {v.r, v.g, v.b}});
+    }
+    void finish() { starts_.push_back(uint32_t(entries_.size())); }
+
+    /// Applies sample `s` (0-based within the pass) of every pixel of the tile, in pixel order.
+    void apply_sample(int s, Film* const* films, size_t film_count) const {
+        const size_t pixels = samples_ > 0 ? (starts_.size() - 1) / size_t(samples_) : 0;
+        for (size_t p = 0; p < pixels; ++p) {
+            const size_t k = p * size_t(samples_) + size_t(s);
+            for (uint32_t e = starts_[k]; e < starts_[k + 1]; ++e) {
+                const Entry& en = entries_[e];
+                if (en.target < film_count) films[en.target]->add_splat(en.pixel, en.v);
+            }
+        }
+    }
+    /// Forgets what was recorded and gives its memory back.
+    void release() {
+        std::vector<Entry>().swap(entries_);
+        std::vector<uint32_t>().swap(starts_);
+    }
+    bool empty() const { return entries_.empty(); }
+    size_t size() const { return entries_.size(); }
+
+  private:
+    struct Entry {
+        uint32_t target;
+        uint32_t pixel;
+        float v[3];
+    };
+    int width_ = 0, height_ = 0, samples_ = 0;
+    std::vector<Entry> entries_;
+    std::vector<uint32_t> starts_;  // per (pixel, sample), then one past the end
+};
+
+}  // namespace neumann
