@@ -3,7 +3,9 @@
 // message per mistake: "scene.json:41:9: error: material 'glas' is not defined (at shapes[2].material)".
 #include "scene/scene_loader.h"
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -71,7 +73,25 @@ class Reader {
         return false;
     }
 
-    std::optional<double> number(const Value& v, const std::string& path) {
+    /// A number that becomes a float: every float the scene holds comes through here, so a value
+    /// that would turn into infinity (1e39) is an error with its location, like NaN.
+    std::optional<float> number(const Value& v, const std::string& path) {
+        auto d = finite_number(v, path);
+        if (!d) return std::nullopt;
+        // Doubles from FLT_MAX plus half an ulp on round to infinity; compare before converting
+        // (an out-of-range conversion is undefined behaviour).
+        constexpr double float_overflow = 0x1.ffffffp127;
+        if (std::fabs(*d) >= float_overflow) {
+            // Nine digits, so that a value just past the limit does not print as the limit.
+            error(v, path, "number " + fmt_num(*d, 9) + " is out of the range of a float (largest magnitude " +
+                               fmt_num(double(std::numeric_limits<float>::max()), 9) + ")");
+            return std::nullopt;
+        }
+        return float(*d);
+    }
+
+    /// A number kept as a double: integers (a seed needs all 31 bits, which a float lacks).
+    std::optional<double> finite_number(const Value& v, const std::string& path) {
         if (!v.is_number()) { error(v, path, std::string("expected a number, not ") + v.type_name()); return std::nullopt; }
         if (!std::isfinite(v.number)) { error(v, path, "number is not finite"); return std::nullopt; }
         return v.number;
@@ -84,7 +104,7 @@ class Reader {
         std::string p = member_path(path, key);
         auto n = number(*v, p);
         if (!n) return def;
-        float f = float(*n);
+        const float f = *n;
         if (f < lo || f > hi || (lo_open && f == lo)) {
             std::string range = std::isinf(hi) ? (lo_open ? "> " : ">= ") + fmt_num(lo)
                                                : "in [" + fmt_num(lo) + ", " + fmt_num(hi) + "]";
@@ -98,11 +118,11 @@ class Reader {
         const Value* v = obj.find(key);
         if (!v) return def;
         std::string p = member_path(path, key);
-        auto n = number(*v, p);
+        auto n = finite_number(*v, p);
         if (!n) return def;
-        if (*n != std::floor(*n)) { error(*v, p, "'" + key + "' must be an integer, got " + fmt_num(float(*n))); return def; }
+        if (*n != std::floor(*n)) { error(*v, p, "'" + key + "' must be an integer, got " + fmt_num(*n)); return def; }
         if (*n < lo || *n > hi) {
-            error(*v, p, "'" + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + fmt_num(float(*n)));
+            error(*v, p, "'" + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + fmt_num(*n));
             return def;
         }
         return int(*n);
@@ -133,7 +153,7 @@ class Reader {
         for (int i = 0; i < 3; ++i) {
             auto n = number(v.array[size_t(i)], index_path(path, size_t(i)));
             if (!n) return std::nullopt;
-            r[i] = float(*n);
+            r[i] = *n;
         }
         return r;
     }
@@ -152,7 +172,7 @@ class Reader {
         if (v.is_number()) {
             auto n = number(v, path);
             if (!n) return std::nullopt;
-            s = Spectrum(float(*n));
+            s = Spectrum(*n);
         } else {
             auto r = vec3(v, path);
             if (!r) return std::nullopt;
@@ -170,9 +190,9 @@ class Reader {
         return spectrum(*v, member_path(path, key), key);
     }
 
-    static std::string fmt_num(float f) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%g", double(f));
+    static std::string fmt_num(double f, int digits = 6) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.*g", digits, f);
         return buf;
     }
 
@@ -190,7 +210,7 @@ Transform read_transform(Reader& r, const Value& v, const std::string& path) {
         std::string p = member_path(path, "scale");
         if (s->is_number()) {
             auto n = r.number(*s, p);
-            if (n && *n != 0) scale = Transform::scale(Vec3f(float(*n)));
+            if (n && *n != 0) scale = Transform::scale(Vec3f(*n));
             else if (n) r.error(*s, p, "scale must not be zero");
         } else if (auto sv = r.vec3(*s, p)) {
             if (sv->x == 0 || sv->y == 0 || sv->z == 0) r.error(*s, p, "scale must not be zero");
@@ -226,7 +246,7 @@ Transform read_transform(Reader& r, const Value& v, const std::string& path) {
             for (size_t i = 0; i < 16; ++i) {
                 auto n = r.number(m->array[i], index_path(p, i));
                 if (!n) { ok = false; break; }
-                mm.m[i / 4][i % 4] = float(*n);
+                mm.m[i / 4][i % 4] = *n;
             }
             if (ok) {
                 auto inv = mm.inverse();
@@ -306,7 +326,7 @@ class SceneBuilder {
             } else {
                 int wh[2] = {512, 512};
                 for (int i = 0; i < 2; ++i) {
-                    auto n = r_.number(res->array[size_t(i)], index_path(p, size_t(i)));
+                    auto n = r_.finite_number(res->array[size_t(i)], index_path(p, size_t(i)));
                     if (!n) continue;
                     if (*n != std::floor(*n) || *n < 1 || *n > 16384)
                         r_.error(res->array[size_t(i)], index_path(p, size_t(i)), "resolution must be an integer in [1, 16384]");

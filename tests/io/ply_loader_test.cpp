@@ -217,6 +217,35 @@ TEST(PlyErrors, BinaryErrorsNameTheByteOffset) {
     }
 }
 
+TEST(PlyErrors, DoublesBeyondTheFloatRangeAreNonFiniteLikeNaN) {
+    // Double properties hold 1e39 exactly; as a float vertex it would be infinity.
+    const std::string h = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                          "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    for (double bad : {1e39, -4e38, std::numeric_limits<double>::quiet_NaN()}) {
+        Bytes v(false);
+        v.put(0.0).put(0.0).put(0.0).put(1.0).put(0.0).put(bad);
+        for (int i = 0; i < 3; ++i) v.put(0.0);
+        v.put(uint8_t(3)).put(int32_t(0)).put(int32_t(1)).put(int32_t(2));
+        EXPECT_EQ(ply_errors(h + v.str()),
+                  "t.ply: error: non-finite vertex coordinate at byte offset " + std::to_string(h.size() + 40) + " (vertex 1 of 3)\n")
+            << bad;
+    }
+    // The largest double that still rounds to FLT_MAX is accepted.
+    Bytes v(false);
+    v.put(0.0).put(0.0).put(0.0).put(1.0).put(0.0).put(3.4028235e38);
+    v.put(0.0).put(1.0).put(0.0);
+    v.put(uint8_t(3)).put(int32_t(0)).put(int32_t(1)).put(int32_t(2));
+    Diagnostics d;
+    auto m = load_ply_from_memory(h + v.str(), "t.ply", d);
+    ASSERT_TRUE(m) << d.to_string();
+    EXPECT_EQ(m->positions[1].z, std::numeric_limits<float>::max());
+    // ASCII double properties the same way.
+    const std::string ha = "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+                           "property double z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    EXPECT_EQ(ply_errors(ha + "0 0 0\n1 0 -1e39\n0 1 0\n3 0 1 2\n"),
+              "t.ply:11:5: error: non-finite vertex coordinate (vertex 1 of 3)\n");
+}
+
 TEST(PlyErrors, EveryTruncationOfABinaryFileIsReportedCleanly) {
     // Each prefix of a valid file must give an error (or, for the full file, the mesh); never a crash.
     for (bool big : {false, true}) {

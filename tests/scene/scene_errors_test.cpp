@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <unistd.h>
 
 #include "scene/scene_loader.h"
@@ -82,6 +83,45 @@ TEST(SceneErrors, NaNIsNotValidJson) {
 TEST(SceneErrors, MissingMeshFileShowsTheResolvedPath) {
     std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj"}])"), "/tmp/scenes");
     EXPECT_EQ(e, "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n");
+}
+
+TEST(SceneErrors, NumbersBeyondTheFloatRangeAreErrorsWhereverTheyAre) {
+    const std::string tail = " is out of the range of a float (largest magnitude 3.40282347e+38)";
+    EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 1e39], "intensity": 1}])")),
+              "s.json:3:49: error: number 1e+39" + tail + " (at lights[0].position[2])\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "sphere", "radius": 1e39}])")),
+              "s.json:3:41: error: number 1e+39" + tail + " (at shapes[0].radius)\n");
+    // Not "degenerate": the vertex itself is wrong.
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "quad", "vertices": [[0, 0, 0], [1, 0, 0], [1, 1e39, 0], [0, 1, 0]]}])")),
+              "s.json:3:68: error: number 1e+39" + tail + " (at shapes[0].vertices[2][1])\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "sphere", "emission": -4e38}])")),
+              "s.json:3:43: error: number -4e+38" + tail + " (at shapes[0].emission)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("materials": {"m": {"type": "diffuse", "albedo": [0.5, 1e300, 0.5]}})")),
+              "s.json:3:56: error: number 1e+300" + tail + " (at materials.m.albedo[1])\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "disk", "transform": {"scale": 1e39}}])")),
+              "s.json:3:52: error: number 1e+39" + tail + " (at shapes[0].transform.scale)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "disk", "transform": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,5e38,1]}}])")),
+              "s.json:3:85: error: number 5e+38" + tail + " (at shapes[0].transform.matrix[14])\n");
+    EXPECT_EQ(errors_of("{\"camera\": {\"position\": [0, 0, 5], \"look_at\": [0, 0, 0], \"fov\": 1e39}}"),
+              "s.json:1:65: error: number 1e+39" + tail + " (at camera.fov)\n");
+    // Integers keep their own range check (and are never converted to float on the way).
+    EXPECT_EQ(errors_of(with_camera(R"("sampler": {"spp": 1e39})")),
+              "s.json:3:20: error: 'spp' must be in [1, 16777216], got 1e+39 (at sampler.spp)\n");
+}
+
+TEST(SceneLoading, TheLargestFloatsAreAccepted) {
+    // 3.4028235e38 rounds to FLT_MAX; the control for the overflow errors above.
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto s = load_scene_from_string(with_camera(R"("lights": [{"type": "point", "position": [-3.4028235e38, 0, 3.4028235e38], "intensity": 1}])"),
+                                    "s.json", "", diag, opt);
+    ASSERT_TRUE(s) << diag.to_string();
+    const auto& p = std::get<PointLight>(s->lights.at(0)).position;
+    EXPECT_EQ(p.x, -std::numeric_limits<float>::max());
+    EXPECT_EQ(p.z, std::numeric_limits<float>::max());
+    EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 3.4028236e38], "intensity": 1}])")),
+              "s.json:3:49: error: number 3.4028236e+38 is out of the range of a float (largest magnitude 3.40282347e+38) (at lights[0].position[2])\n");
 }
 
 TEST(SceneErrors, MissingCamera) {

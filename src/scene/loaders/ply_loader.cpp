@@ -259,20 +259,22 @@ bool read_body(Reader& r, const Body& body, const Where& w, TriangleMesh& mesh, 
                     if (!r.read_int(prop.type, i, what)) return fail(what);
                     d = double(i);
                 }
+                // A double beyond the float range (1e39) becomes infinity and is reported like NaN.
+                const float f = detail::narrow_to_float(d);
                 switch (role) {
-                    case Role::X: p.x = float(d); break;
-                    case Role::Y: p.y = float(d); break;
-                    case Role::Z: p.z = float(d); break;
-                    case Role::NX: n.x = float(d); break;
-                    case Role::NY: n.y = float(d); break;
-                    case Role::NZ: n.z = float(d); break;
-                    case Role::U: uv.x = float(d); break;
-                    case Role::V: uv.y = float(d); break;
+                    case Role::X: p.x = f; break;
+                    case Role::Y: p.y = f; break;
+                    case Role::Z: p.z = f; break;
+                    case Role::NX: n.x = f; break;
+                    case Role::NY: n.y = f; break;
+                    case Role::NZ: n.z = f; break;
+                    case Role::U: uv.x = f; break;
+                    case Role::V: uv.y = f; break;
                     default: break;
                 }
-                if ((role == Role::X || role == Role::Y || role == Role::Z) && !std::isfinite(float(d)))
+                if ((role == Role::X || role == Role::Y || role == Role::Z) && !std::isfinite(f))
                     return fail("non-finite vertex coordinate");
-                if ((role == Role::NX || role == Role::NY || role == Role::NZ) && !std::isfinite(float(d)))
+                if ((role == Role::NX || role == Role::NY || role == Role::NZ) && !std::isfinite(f))
                     return fail("non-finite vertex normal");
             }
             if (is_vertex) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <string_view>
 
 namespace neumann::detail {
@@ -102,6 +103,15 @@ inline NumberStatus parse_float(std::string_view s, float& out) {
     if (ec != std::errc() || end != s.data() + s.size()) return NumberStatus::Invalid;
     if (!std::isfinite(out)) return NumberStatus::NonFinite;
     return NumberStatus::Ok;
+}
+
+/// d as a float, with values that round beyond the float range becoming +-infinity (a plain
+/// conversion of such a double is undefined behaviour); callers then report them as non-finite.
+inline float narrow_to_float(double d) {
+    constexpr double overflow = 0x1.ffffffp127;  // FLT_MAX plus half an ulp: rounds to infinity
+    if (d >= overflow) return std::numeric_limits<float>::infinity();
+    if (d <= -overflow) return -std::numeric_limits<float>::infinity();
+    return float(d);  // NaN stays NaN
 }
 
 /// Parses a whole token as a signed integer (leading '+' allowed).
