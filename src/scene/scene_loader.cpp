@@ -3,6 +3,7 @@
 // message per mistake: "scene.json:41:9: error: material 'glas' is not defined (at shapes[2].material)".
 #include "scene/scene_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -50,13 +51,16 @@ class Reader {
         return (fs::path(base_dir_) / fp).lexically_normal().string();
     }
 
-    /// Reports members of obj that were never looked up, suggesting the closest allowed key.
+    /// Reports members of obj that were never looked up and are not allowed, suggesting the
+    /// closest allowed key. An allowed key is never "unknown", even when a reader returned early
+    /// (a missing mesh file) before looking it up.
     void check_keys(const Value& obj, const std::string& path, const std::string& what,
                     const std::vector<std::string>& allowed) {
         if (!obj.is_object()) return;
         for (size_t i = 0; i < obj.object.size(); ++i) {
             if (i < obj.key_used.size() && obj.key_used[i]) continue;
             const std::string& key = obj.object[i].first;
+            if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
             SourceLoc l{file_, i < obj.key_lines.size() ? obj.key_lines[i] : obj.line,
                         i < obj.key_columns.size() ? obj.key_columns[i] : obj.column, member_path(path, key)};
             std::string msg = "unknown key '" + key + "' for " + what;
@@ -597,6 +601,8 @@ class SceneBuilder {
     }
 
     void read_mesh(const Value& s, const std::string& path, const Transform& xf, std::optional<uint32_t> mat, const Emission& emission) {
+        // Every key is read before the first early return, so a missing file is the only message.
+        const bool smooth = r_.get_bool(s, "smooth_normals", path, false);
         auto file = r_.get_string(s, "file", path, true);
         if (!file) return;
         std::string resolved = r_.resolve(*file);
@@ -608,7 +614,6 @@ class SceneBuilder {
             r_.error(at, fpath, "mesh file '" + resolved + "' does not exist");
             return;
         }
-        const bool smooth = r_.get_bool(s, "smooth_normals", path, false);
         int errors_before = r_.diag().error_count();
         if (ext == ".obj") {
             auto obj = load_obj(resolved, r_.diag());

@@ -85,6 +85,27 @@ TEST(SceneErrors, MissingMeshFileShowsTheResolvedPath) {
     EXPECT_EQ(e, "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n");
 }
 
+TEST(SceneErrors, MissingMeshFileIsTheOnlyMessageBesideOtherValidKeys) {
+    // The mesh reader stops at the missing file; its other keys are still known ones.
+    std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj", "smooth_normals": true, "two_sided": true}])"),
+                              "/tmp/scenes");
+    EXPECT_EQ(e, "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n");
+    // The other early returns: no 'file' at all, and a format the loader does not read.
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "mesh", "smooth_normals": true}])")),
+              "s.json:3:12: error: missing required key 'file' (at shapes[0])\n");
+    const auto dir = std::filesystem::temp_directory_path() / ("neumann_mesh_keys_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "part.stl") << "solid x\nendsolid x\n";
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "part.stl", "smooth_normals": false}])"), dir.string()),
+              "s.json:3:37: error: unsupported mesh format '.stl' (expected .obj or .ply) (at shapes[0].file)\n");
+    // A really unknown key next to a missing file is still reported.
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj", "smooth_normal": true}])"), "/tmp/scenes"),
+              "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n"
+              "s.json:3:52: error: unknown key 'smooth_normal' for a mesh shape; did you mean 'smooth_normals'? (at shapes[0].smooth_normal)\n");
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+}
+
 TEST(SceneErrors, NumbersBeyondTheFloatRangeAreErrorsWhereverTheyAre) {
     const std::string tail = " is out of the range of a float (largest magnitude 3.40282347e+38)";
     EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 1e39], "intensity": 1}])")),
