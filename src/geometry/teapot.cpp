@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/triangle.h"
+
 namespace neumann {
 
 namespace {
@@ -150,6 +152,16 @@ struct SurfacePoint {
     Vec3f p, dpdu, dpdv;
 };
 
+// A point of the cubic Bezier curve through c[0..3] by de Casteljau with lerps a + t (b - a):
+// equal control points give exactly that point, and t = 0 gives exactly c[0]. So where a patch
+// edge collapses (the lid's and bottom's poles) all its grid vertices coincide bit for bit.
+Vec3f de_casteljau(Vec3f c0, Vec3f c1, Vec3f c2, Vec3f c3, float t) {
+    auto lerp = [t](const Vec3f& a, const Vec3f& b) { return a + (b - a) * t; };
+    const Vec3f d0 = lerp(c0, c1), d1 = lerp(c1, c2), d2 = lerp(c2, c3);
+    const Vec3f e0 = lerp(d0, d1), e1 = lerp(d1, d2);
+    return lerp(e0, e1);
+}
+
 SurfacePoint evaluate(const Vec3f cp[16], float u, float v) {
     float bu[4], dbu[4], bv[4], dbv[4];
     bernstein(u, bu, dbu);
@@ -158,10 +170,12 @@ SurfacePoint evaluate(const Vec3f cp[16], float u, float v) {
     for (int i = 0; i < 4; ++i)
         for (int j = 0; j < 4; ++j) {
             const Vec3f& c = cp[4 * i + j];
-            s.p += c * (bu[i] * bv[j]);
             s.dpdu += c * (dbu[i] * bv[j]);
             s.dpdv += c * (bu[i] * dbv[j]);
         }
+    Vec3f row[4];
+    for (int i = 0; i < 4; ++i) row[i] = de_casteljau(cp[4 * i], cp[4 * i + 1], cp[4 * i + 2], cp[4 * i + 3], v);
+    s.p = de_casteljau(row[0], row[1], row[2], row[3], u);
     return s;
 }
 
@@ -205,11 +219,19 @@ TriangleMesh make_utah_teapot(int subdivisions) {
             }
         }
         // Two triangles per grid cell, wound so their geometric normals agree with the normals.
+        // Where the cell touches a collapsed patch edge two of its corners are the same point:
+        // the cell is a triangle, and the zero-area half is left out (as is, at subdivision 1,
+        // the spout opening's cell whose four corners lie on one line).
+        const auto add = [&](uint32_t x, uint32_t y, uint32_t z) {
+            if (triangle_is_degenerate(mesh.positions[x], mesh.positions[y], mesh.positions[z])) return;
+            mesh.indices.insert(mesh.indices.end(), {x, y, z});
+        };
         for (int i = 0; i < n; ++i)
             for (int j = 0; j < n; ++j) {
                 const uint32_t a = base + uint32_t(i * (n + 1) + j), b = a + 1;
                 const uint32_t c = a + uint32_t(n + 1), d = c + 1;
-                mesh.indices.insert(mesh.indices.end(), {a, d, c, a, b, d});
+                add(a, d, c);
+                add(a, b, d);
             }
     }
     return mesh;

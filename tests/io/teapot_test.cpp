@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <cmath>
 #include "geometry/teapot.h"
+#include "geometry/triangle.h"
 #include "scene/loaders/obj_loader.h"
 #include "test_paths.h"
 
@@ -11,7 +12,8 @@ using namespace neumann;
 TEST(Teapot, CountsFollowTheSubdivision) {
     for (int n : {1, 3, 8}) {
         const TriangleMesh m = make_utah_teapot(n);
-        EXPECT_EQ(m.triangle_count(), size_t(32 * n * n * 2)) << n;
+        // One triangle instead of two in each of the n cells along the 8 collapsed pole edges.
+        EXPECT_EQ(m.triangle_count(), size_t(32 * n * n * 2 - 8 * n) - (n == 1 ? 4 : 0)) << n;
         EXPECT_EQ(m.positions.size(), size_t(32 * (n + 1) * (n + 1)));
         EXPECT_EQ(m.normals.size(), m.positions.size());
         EXPECT_EQ(m.uvs.size(), m.positions.size());
@@ -35,15 +37,13 @@ TEST(Teapot, NormalsAreUnitOutwardAndMatchTheWinding) {
     const int n = 8;
     const TriangleMesh m = make_utah_teapot(n);
     for (const Vec3f& nrm : m.normals) ASSERT_NEAR(length(nrm), 1.0f, 1e-5f);
-    int degenerate = 0;
     for (size_t t = 0; t < m.triangle_count(); ++t) {
         const Vec3f a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]], c = m.positions[m.indices[3 * t + 2]];
         const Vec3f g = cross(b - a, c - a);
-        if (length(g) < 1e-7f) { ++degenerate; continue; }  // the pole triangles of the lid and bottom
+        ASSERT_GE(length(g), 1e-7f) << "triangle " << t;  // not even a rounding-noise sliver at the poles
         const Vec3f s = m.normals[m.indices[3 * t]] + m.normals[m.indices[3 * t + 1]] + m.normals[m.indices[3 * t + 2]];
         ASSERT_GT(dot(g, s), 0.0f) << "triangle " << t;
     }
-    EXPECT_EQ(degenerate, 8 * n);  // one row of n cells, one triangle each, on 4 lid + 4 bottom patches
     // The body (patches 5-12) faces away from the vertical axis everywhere.
     const size_t per_patch = size_t(n + 1) * size_t(n + 1);
     for (size_t v = 4 * per_patch; v < 12 * per_patch; ++v)
@@ -53,6 +53,37 @@ TEST(Teapot, NormalsAreUnitOutwardAndMatchTheWinding) {
     EXPECT_LT(m.normals[28 * per_patch].y, -0.999f);
     EXPECT_NEAR(m.positions[20 * per_patch].y, 3.15f, 1e-6f);
     EXPECT_NEAR(m.positions[28 * per_patch].y, 0.0f, 1e-6f);
+}
+
+double surface_area(const std::vector<Vec3f>& p, const std::vector<uint32_t>& idx) {
+    double area = 0;
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) area += 0.5 * double(length(cross(p[idx[t + 1]] - p[idx[t]], p[idx[t + 2]] - p[idx[t]])));
+    return area;
+}
+
+TEST(Teapot, NoTriangleIsDegenerateAndOnlyZeroAreaOnesAreLeftOut) {
+    for (int n : {1, 2, 8, 10}) {
+        const TriangleMesh m = make_utah_teapot(n);
+        size_t degenerate = 0;
+        for (size_t t = 0; t < m.triangle_count(); ++t)
+            degenerate += triangle_is_degenerate(m.positions[m.indices[3 * t]], m.positions[m.indices[3 * t + 1]],
+                                                 m.positions[m.indices[3 * t + 2]]);
+        EXPECT_EQ(degenerate, 0u) << n;
+        // The full grid, two triangles in every cell, on the same vertices: the area is the same.
+        std::vector<uint32_t> grid;
+        for (uint32_t patch = 0; patch < 32; ++patch)
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j) {
+                    const uint32_t a = patch * uint32_t((n + 1) * (n + 1)) + uint32_t(i * (n + 1) + j), b = a + 1;
+                    const uint32_t c = a + uint32_t(n + 1), d = c + 1;
+                    grid.insert(grid.end(), {a, d, c, a, b, d});
+                }
+        const double area = surface_area(m.positions, m.indices);
+        EXPECT_NEAR(area, surface_area(m.positions, grid), 1e-6 * area) << n;
+    }
+    // And the area of the tessellation before zero-area triangles were left out (52.5370288 at
+    // subdivision 8, with the Bernstein-sum positions of then), 52.9 being about the limit.
+    EXPECT_NEAR(surface_area(make_utah_teapot(8).positions, make_utah_teapot(8).indices), 52.5370288, 52.5370288 * 1e-4);
 }
 
 TEST(Teapot, UvsAreThePatchParameters) {

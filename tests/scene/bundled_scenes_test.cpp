@@ -32,7 +32,9 @@ TEST(BundledScenes, OwnScenesLoad) {
         EXPECT_GT(s->lights.size(), 0u) << name;
     }
     auto teapot = load_bundled("teapot.json");
-    EXPECT_EQ(teapot->triangle_count(), 32u * 10 * 10 * 2 + 2 + 2);
+    // 10 x 10 cells on 32 patches, one triangle in the 10 pole cells of 8 patches; floor and light.
+    EXPECT_EQ(teapot->triangle_count(), 32u * 10 * 10 * 2 - 8 * 10 + 2 + 2);
+    EXPECT_EQ(teapot->accel()->stats().skipped_triangles, 0u);
 }
 
 TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {

@@ -216,7 +216,7 @@ TEST(SceneLoading, TheIssueExampleLoads) {
 }
 
 TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
-    // 32 patches x 8^2 x 2 = 4096 triangles per teapot: the third one crosses a 10000 limit, and
+    // 32 patches x 8^2 x 2 - 8 x 8 pole cells = 4032 triangles per teapot: the third one crosses a 10000 limit, and
     // loading stops there instead of going on to the tenth.
     std::string shapes = R"("shapes": [)";
     for (int i = 0; i < 10; ++i) shapes += std::string(i ? ", " : "") + R"({"type": "teapot"})";
@@ -226,7 +226,7 @@ TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
     opt.max_triangles = 10000;
     EXPECT_EQ(load_scene_from_string(with_camera(shapes + "]"), "s.json", "", diag, opt), nullptr);
     EXPECT_EQ(diag.to_string(),
-              "s.json:3:52: error: the scene has 12288 triangles after this shape, more than the limit of 10000 (at shapes[2])\n");
+              "s.json:3:52: error: the scene has 12096 triangles after this shape, more than the limit of 10000 (at shapes[2])\n");
 }
 
 TEST(SceneErrors, DevicesAreNotReadAsFiles) {
