@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -191,11 +192,13 @@ int run_info(const InfoArgs& args) {
     diag.print(stderr);
     if (!scene) return 2;
     const Scene& sc = *scene;
-    size_t area = 0, point = 0, spot = 0, dir = 0, env = 0;
+    // An emitting mesh, quad or disk is one light to the user however many triangles it has.
+    size_t area_triangles = 0, area_spheres = 0, point = 0, spot = 0, dir = 0, env = 0;
     for (const Light& l : sc.lights) {
         std::visit([&](const auto& x) {
             using T = std::decay_t<decltype(x)>;
-            if constexpr (std::is_same_v<T, TriangleLight> || std::is_same_v<T, SphereLight>) ++area;
+            if constexpr (std::is_same_v<T, TriangleLight>) ++area_triangles;
+            else if constexpr (std::is_same_v<T, SphereLight>) ++area_spheres;
             else if constexpr (std::is_same_v<T, PointLight>) ++point;
             else if constexpr (std::is_same_v<T, SpotLight>) ++spot;
             else if constexpr (std::is_same_v<T, DirectionalLight>) ++dir;
@@ -212,13 +215,23 @@ int run_info(const InfoArgs& args) {
     std::printf("spheres      %zu\n", sc.spheres.size());
     std::printf("materials    %zu\n", sc.materials.size() - 1);
     std::printf("textures     %zu\n", sc.textures.size());
-    std::printf("lights       %zu (area %zu, point %zu, spot %zu, directional %zu, environment %zu)\n", sc.lights.size(),
-                area, point, spot, dir, env);
+    const size_t area = sc.emitting_shape_count;
+    auto plural = [](size_t n, const char* word) { return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s"); };
+    std::string area_parts;
+    if (area_triangles) area_parts = plural(area_triangles, "triangle");
+    if (area_spheres) area_parts += (area_parts.empty() ? "" : " and ") + plural(area_spheres, "sphere");
+    const std::string area_text = plural(area, "shape") + (area_parts.empty() ? "" : " of " + area_parts);
+    std::printf("lights       %zu (area %s, point %zu, spot %zu, directional %zu, environment %zu)\n",
+                area + point + spot + dir + env, area_text.c_str(), point, spot, dir, env);
     std::printf("bounds       (%g, %g, %g) - (%g, %g, %g)\n", double(b.lo.x), double(b.lo.y), double(b.lo.z), double(b.hi.x),
                 double(b.hi.y), double(b.hi.z));
-    std::printf("accel        %s: built in %.2f ms, %zu nodes, %.1f bytes/triangle, SAH cost %.2f, %zu triangles skipped\n",
-                sc.accel()->name(), sc.accel_build_ms, st.node_count,
-                sc.triangle_count() ? double(st.bytes) / double(sc.triangle_count()) : 0.0, st.sah_cost, st.skipped_triangles);
+    // Embree keeps its tree to itself: its node count and SAH cost are unknown, not zero.
+    const bool opaque_tree = std::string_view(sc.accel()->name()) == "embree";
+    const std::string nodes = opaque_tree ? "nodes n/a" : fmt::format("{} nodes", st.node_count);
+    const std::string sah = opaque_tree ? "n/a" : fmt::format("{:.2f}", st.sah_cost);
+    std::printf("accel        %s: built in %.2f ms, %s, %.1f bytes/triangle, SAH cost %s, %zu triangles skipped\n",
+                sc.accel()->name(), sc.accel_build_ms, nodes.c_str(),
+                sc.triangle_count() ? double(st.bytes) / double(sc.triangle_count()) : 0.0, sah.c_str(), st.skipped_triangles);
     std::printf("settings     integrator %s, %d spp, max depth %d, sampler %s, seed %llu\n", sc.settings.integrator.c_str(),
                 sc.settings.spp, sc.settings.max_depth, sampler_kind_name(sc.settings.sampler),
                 static_cast<unsigned long long>(sc.settings.seed));

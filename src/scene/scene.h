@@ -90,6 +90,7 @@ class Scene {
     RenderSettings settings;
     std::string file;  // the scene file it came from
     size_t shape_count = 0;  // shapes as the scene file lists them (a mesh counts once)
+    size_t emitting_shape_count = 0;  // those of them that became lights (one per shape, not per triangle)
     double accel_build_ms = 0;
 
     size_t triangle_count() const { return indices.size() / 3; }

@@ -693,6 +693,7 @@ class SceneBuilder {
             if (!r_.expect_object(s, p, "a shape")) continue;
             auto type = r_.get_string(s, "type", p, true);
             if (!type) continue;
+            const size_t lights_before = scene_.lights.size();
             auto mat = shape_material(s, p);
             Emission emission = read_emission(s, p);
             Transform xf;
@@ -762,6 +763,7 @@ class SceneBuilder {
             }
             r_.check_keys(s, p, "a " + *type + " shape", keys);
             ++scene_.shape_count;
+            if (scene_.lights.size() > lights_before) ++scene_.emitting_shape_count;
             // A few bytes of JSON can ask for any number of subdivided teapots: stop at the limit
             // rather than at the machine's memory (and before 32-bit vertex indices wrap).
             if (scene_.triangle_count() > max_triangles_ || scene_.positions.size() > max_triangles_ * 3) {

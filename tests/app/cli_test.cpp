@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/diagnostics.h"
 #include "film/io/image_io.h"
@@ -122,7 +125,60 @@ TEST(Cli, InfoDescribesTheScene) {
     ASSERT_EQ(WEXITSTATUS(status), 0);
     std::string s = slurp(out);
     EXPECT_NE(s.find("triangles    32"), std::string::npos) << s;
-    EXPECT_NE(s.find("area 2"), std::string::npos) << s;
+    EXPECT_NE(s.find("area 1 shape of 2 triangles"), std::string::npos) << s;
+}
+
+namespace {
+
+// The lines `neumann info` prints for a scene, one string each.
+std::vector<std::string> info_lines(const std::string& scene_text, const std::string& extra = "") {
+    const fs::path scene = scratch("info_scene.json"), out = scratch("info_out.txt"), err = scratch("info_err.txt");
+    std::ofstream(scene) << scene_text;
+    const int status = std::system((exe + " info " + scene.string() + " " + extra + " > " + out.string() + " 2> " + err.string()).c_str());
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(err);
+    std::vector<std::string> lines;
+    std::istringstream in(slurp(out));
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+const char* info_camera = R"("camera": {"position": [0, 0, 5], "look_at": [0, 0, 0], "resolution": [8, 6]})";
+
+}  // namespace
+
+TEST(Cli, InfoCountsEmittingShapesNotTheirTriangles) {
+    // One emitting disk of 64 triangles is one light, beside a point light and an environment.
+    const auto lines = info_lines("{" + std::string(info_camera) + R"(,
+        "shapes": [{"type": "disk", "emission": 4}, {"type": "sphere", "center": [0, 0, -3]}],
+        "lights": [{"type": "point", "position": [0, 2, 0], "intensity": 1}, {"type": "environment", "radiance": 0.1}]})");
+    ASSERT_GE(lines.size(), 9u);
+    EXPECT_EQ(lines[1], "camera       8x6, fov 40.00 deg");
+    EXPECT_EQ(lines[2], "shapes       2");
+    EXPECT_EQ(lines[3], "triangles    64");
+    EXPECT_EQ(lines[4], "spheres      1");
+    EXPECT_EQ(lines[7], "lights       3 (area 1 shape of 64 triangles, point 1, spot 0, directional 0, environment 1)");
+    // Spheres and several emitting shapes, with an OBJ-like mix of counts.
+    const auto mixed = info_lines("{" + std::string(info_camera) + R"(,
+        "shapes": [{"type": "disk", "segments": 5, "emission": 1}, {"type": "rectangle", "emission": 2},
+                   {"type": "sphere", "emission": 3}, {"type": "rectangle"}],
+        "lights": [{"type": "spot", "position": [0, 2, 0], "direction": [0, -1, 0], "intensity": 1},
+                   {"type": "directional", "direction": [0, -1, 0], "irradiance": 1}]})");
+    ASSERT_GE(mixed.size(), 9u);
+    EXPECT_EQ(mixed[7], "lights       5 (area 3 shapes of 7 triangles and 1 sphere, point 0, spot 1, directional 1, environment 0)");
+}
+
+TEST(Cli, InfoSaysWhatEmbreeDoesNotTell) {
+    const std::string scene = "{" + std::string(info_camera) + R"(,
+        "shapes": [{"type": "disk", "emission": 4}], "lights": [{"type": "point", "position": [0, 2, 0], "intensity": 1}]})";
+    const std::regex bvh(R"(accel        bvh: built in [0-9.]+ ms, [1-9][0-9]* nodes, [0-9.]+ bytes/triangle, SAH cost [0-9]+\.[0-9][0-9], 0 triangles skipped)");
+    const auto own = info_lines(scene, "--accel bvh");
+    ASSERT_GE(own.size(), 10u);
+    EXPECT_TRUE(std::regex_match(own[9], bvh)) << own[9];
+    const auto lines = info_lines(scene, "--accel embree");
+    ASSERT_GE(lines.size(), 10u);
+    if (lines[9].rfind("accel        bvh", 0) == 0) GTEST_SKIP() << "built without Embree: " << lines[9];
+    const std::regex embree(R"(accel        embree: built in [0-9.]+ ms, nodes n/a, [0-9.]+ bytes/triangle, SAH cost n/a, 0 triangles skipped)");
+    EXPECT_TRUE(std::regex_match(lines[9], embree)) << lines[9];
 }
 
 // Floating-point traps on (TESTING.md E): the analytic and Cornell scenes render with every
