@@ -290,6 +290,7 @@ class SceneBuilder {
 
     void build(const Value& root) {
         if (!r_.expect_object(root, "", "the scene")) return;
+        const int errors_before = r_.diag().error_count();
         if (const Value* v = root.find("camera")) read_camera(*v, "camera");
         else r_.error(root, "", "missing required key 'camera'");
         if (const Value* v = root.find("integrator")) read_integrator(*v, "integrator");
@@ -300,6 +301,12 @@ class SceneBuilder {
         if (const Value* v = root.find("shapes")) read_shapes(*v, "shapes");
         if (const Value* v = root.find("lights")) read_lights(*v, "lights");
         r_.check_keys(root, "", "the scene", {"camera", "integrator", "sampler", "film", "materials", "shapes", "lights"});
+        // An environment counts as a light. The debug views (ao, normals, albedo) need none, and
+        // after an error the scene is not rendered anyway.
+        const std::string& integrator = scene_.settings.integrator;
+        const bool needs_light = integrator != "ao" && integrator != "normals" && integrator != "albedo";
+        if (scene_.lights.empty() && needs_light && r_.diag().error_count() == errors_before)
+            r_.warning(root, "", "the scene has no lights and no emitting shapes; it will render black");
     }
 
   private:

@@ -3,6 +3,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "scene/scene_loader.h"
 
@@ -16,6 +18,8 @@ std::unique_ptr<Scene> load_bundled(const std::string& name) {
     SceneLoadOptions opt;
     auto s = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/" + name, diag, opt);
     EXPECT_TRUE(s) << diag.to_string();
+    // Not even a warning (no lights, reflectance above 1, ...): a bundled scene is an example.
+    EXPECT_EQ(diag.to_string(), "") << name;
     return s;
 }
 
@@ -64,4 +68,21 @@ TEST(BundledScenes, SharedMeshScenesLoad) {
         ASSERT_TRUE(s) << name;
         EXPECT_GT(s->triangle_count(), 60000u) << name;
     }
+}
+
+TEST(BundledScenes, NoBundledSceneWarns) {
+    // Every file in scenes/, present and future: no "renders black", no reflectance above 1.
+    size_t checked = 0;
+    for (const auto& entry : fs::directory_iterator(fs::path(NEU_SOURCE_DIR) / "scenes")) {
+        if (entry.path().extension() != ".json") continue;
+        const std::string text = [&] { std::ifstream in(entry.path()); std::stringstream ss; ss << in.rdbuf(); return ss.str(); }();
+        if (text.find("shared/scenes/") != std::string::npos && !shared_scenes_present()) continue;
+        Diagnostics diag;
+        SceneLoadOptions opt;
+        opt.build_accel = false;
+        EXPECT_TRUE(load_scene(entry.path().string(), diag, opt)) << entry.path();
+        EXPECT_EQ(diag.to_string(), "") << entry.path();
+        ++checked;
+    }
+    EXPECT_GE(checked, 5u);
 }

@@ -28,6 +28,16 @@ std::string errors_of(const std::string& text, const std::string& base_dir = "")
 
 std::string with_camera(const std::string& rest) { return "{\n" + std::string(camera) + ",\n" + rest + "\n}"; }
 
+// Loads text that must load and returns its warnings.
+std::string warnings_of(const std::string& text) {
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto scene = load_scene_from_string(text, "s.json", "", diag, opt);
+    EXPECT_NE(scene, nullptr) << "should load:\n" << text << "\n" << diag.to_string();
+    return diag.to_string();
+}
+
 }  // namespace
 
 TEST(SceneErrors, SyntaxErrorNamesLineAndColumn) {
@@ -143,6 +153,18 @@ TEST(SceneLoading, TheLargestFloatsAreAccepted) {
     EXPECT_EQ(p.z, std::numeric_limits<float>::max());
     EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 3.4028236e38], "intensity": 1}])")),
               "s.json:3:49: error: number 3.4028236e+38 is out of the range of a float (largest magnitude 3.40282347e+38) (at lights[0].position[2])\n");
+}
+
+TEST(SceneLoading, ASceneWithoutLightsIsWarnedAbout) {
+    const std::string warning = "s.json:1:1: warning: the scene has no lights and no emitting shapes; it will render black\n";
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "sphere"}])")), warning);
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "sphere", "emission": 0}], "lights": [])")), warning);
+    // Anything that emits silences it: an environment, a point light, an emitting shape.
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "sphere"}], "lights": [{"type": "environment", "radiance": 0.5}])")), "");
+    EXPECT_EQ(warnings_of(with_camera(R"("lights": [{"type": "point", "position": [0, 1, 0], "intensity": 1}])")), "");
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "disk", "emission": 1}])")), "");
+    // The debug views need no light.
+    EXPECT_EQ(warnings_of(with_camera(R"("integrator": {"type": "ao"}, "shapes": [{"type": "sphere"}])")), "");
 }
 
 TEST(SceneErrors, MissingCamera) {
