@@ -3,7 +3,10 @@
 // message per mistake: "scene.json:41:9: error: material 'glas' is not defined (at shapes[2].material)".
 #include "scene/scene_loader.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -48,13 +51,16 @@ class Reader {
         return (fs::path(base_dir_) / fp).lexically_normal().string();
     }
 
-    /// Reports members of obj that were never looked up, suggesting the closest allowed key.
+    /// Reports members of obj that were never looked up and are not allowed, suggesting the
+    /// closest allowed key. An allowed key is never "unknown", even when a reader returned early
+    /// (a missing mesh file) before looking it up.
     void check_keys(const Value& obj, const std::string& path, const std::string& what,
                     const std::vector<std::string>& allowed) {
         if (!obj.is_object()) return;
         for (size_t i = 0; i < obj.object.size(); ++i) {
             if (i < obj.key_used.size() && obj.key_used[i]) continue;
             const std::string& key = obj.object[i].first;
+            if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
             SourceLoc l{file_, i < obj.key_lines.size() ? obj.key_lines[i] : obj.line,
                         i < obj.key_columns.size() ? obj.key_columns[i] : obj.column, member_path(path, key)};
             std::string msg = "unknown key '" + key + "' for " + what;
@@ -71,7 +77,25 @@ class Reader {
         return false;
     }
 
-    std::optional<double> number(const Value& v, const std::string& path) {
+    /// A number that becomes a float: every float the scene holds comes through here, so a value
+    /// that would turn into infinity (1e39) is an error with its location, like NaN.
+    std::optional<float> number(const Value& v, const std::string& path) {
+        auto d = finite_number(v, path);
+        if (!d) return std::nullopt;
+        // Doubles from FLT_MAX plus half an ulp on round to infinity; compare before converting
+        // (an out-of-range conversion is undefined behaviour).
+        constexpr double float_overflow = 0x1.ffffffp127;
+        if (std::fabs(*d) >= float_overflow) {
+            // Nine digits, so that a value just past the limit does not print as the limit.
+            error(v, path, "number " + fmt_num(*d, 9) + " is out of the range of a float (largest magnitude " +
+                               fmt_num(double(std::numeric_limits<float>::max()), 9) + ")");
+            return std::nullopt;
+        }
+        return float(*d);
+    }
+
+    /// A number kept as a double: integers (a seed needs all 31 bits, which a float lacks).
+    std::optional<double> finite_number(const Value& v, const std::string& path) {
         if (!v.is_number()) { error(v, path, std::string("expected a number, not ") + v.type_name()); return std::nullopt; }
         if (!std::isfinite(v.number)) { error(v, path, "number is not finite"); return std::nullopt; }
         return v.number;
@@ -84,7 +108,7 @@ class Reader {
         std::string p = member_path(path, key);
         auto n = number(*v, p);
         if (!n) return def;
-        float f = float(*n);
+        const float f = *n;
         if (f < lo || f > hi || (lo_open && f == lo)) {
             std::string range = std::isinf(hi) ? (lo_open ? "> " : ">= ") + fmt_num(lo)
                                                : "in [" + fmt_num(lo) + ", " + fmt_num(hi) + "]";
@@ -98,11 +122,11 @@ class Reader {
         const Value* v = obj.find(key);
         if (!v) return def;
         std::string p = member_path(path, key);
-        auto n = number(*v, p);
+        auto n = finite_number(*v, p);
         if (!n) return def;
-        if (*n != std::floor(*n)) { error(*v, p, "'" + key + "' must be an integer, got " + fmt_num(float(*n))); return def; }
+        if (*n != std::floor(*n)) { error(*v, p, "'" + key + "' must be an integer, got " + fmt_num(*n)); return def; }
         if (*n < lo || *n > hi) {
-            error(*v, p, "'" + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + fmt_num(float(*n)));
+            error(*v, p, "'" + key + "' must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + fmt_num(*n));
             return def;
         }
         return int(*n);
@@ -133,7 +157,7 @@ class Reader {
         for (int i = 0; i < 3; ++i) {
             auto n = number(v.array[size_t(i)], index_path(path, size_t(i)));
             if (!n) return std::nullopt;
-            r[i] = float(*n);
+            r[i] = *n;
         }
         return r;
     }
@@ -152,7 +176,7 @@ class Reader {
         if (v.is_number()) {
             auto n = number(v, path);
             if (!n) return std::nullopt;
-            s = Spectrum(float(*n));
+            s = Spectrum(*n);
         } else {
             auto r = vec3(v, path);
             if (!r) return std::nullopt;
@@ -170,9 +194,9 @@ class Reader {
         return spectrum(*v, member_path(path, key), key);
     }
 
-    static std::string fmt_num(float f) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%g", double(f));
+    static std::string fmt_num(double f, int digits = 6) {
+        char buf[40];
+        std::snprintf(buf, sizeof buf, "%.*g", digits, f);
         return buf;
     }
 
@@ -190,7 +214,7 @@ Transform read_transform(Reader& r, const Value& v, const std::string& path) {
         std::string p = member_path(path, "scale");
         if (s->is_number()) {
             auto n = r.number(*s, p);
-            if (n && *n != 0) scale = Transform::scale(Vec3f(float(*n)));
+            if (n && *n != 0) scale = Transform::scale(Vec3f(*n));
             else if (n) r.error(*s, p, "scale must not be zero");
         } else if (auto sv = r.vec3(*s, p)) {
             if (sv->x == 0 || sv->y == 0 || sv->z == 0) r.error(*s, p, "scale must not be zero");
@@ -226,7 +250,7 @@ Transform read_transform(Reader& r, const Value& v, const std::string& path) {
             for (size_t i = 0; i < 16; ++i) {
                 auto n = r.number(m->array[i], index_path(p, i));
                 if (!n) { ok = false; break; }
-                mm.m[i / 4][i % 4] = float(*n);
+                mm.m[i / 4][i % 4] = *n;
             }
             if (ok) {
                 auto inv = mm.inverse();
@@ -266,6 +290,7 @@ class SceneBuilder {
 
     void build(const Value& root) {
         if (!r_.expect_object(root, "", "the scene")) return;
+        const int errors_before = r_.diag().error_count();
         if (const Value* v = root.find("camera")) read_camera(*v, "camera");
         else r_.error(root, "", "missing required key 'camera'");
         if (const Value* v = root.find("integrator")) read_integrator(*v, "integrator");
@@ -276,6 +301,12 @@ class SceneBuilder {
         if (const Value* v = root.find("shapes")) read_shapes(*v, "shapes");
         if (const Value* v = root.find("lights")) read_lights(*v, "lights");
         r_.check_keys(root, "", "the scene", {"camera", "integrator", "sampler", "film", "materials", "shapes", "lights"});
+        // An environment counts as a light. The debug views (ao, normals, albedo) need none, and
+        // after an error the scene is not rendered anyway.
+        const std::string& integrator = scene_.settings.integrator;
+        const bool needs_light = integrator != "ao" && integrator != "normals" && integrator != "albedo";
+        if (scene_.lights.empty() && needs_light && r_.diag().error_count() == errors_before)
+            r_.warning(root, "", "the scene has no lights and no emitting shapes; it will render black");
     }
 
   private:
@@ -306,7 +337,7 @@ class SceneBuilder {
             } else {
                 int wh[2] = {512, 512};
                 for (int i = 0; i < 2; ++i) {
-                    auto n = r_.number(res->array[size_t(i)], index_path(p, size_t(i)));
+                    auto n = r_.finite_number(res->array[size_t(i)], index_path(p, size_t(i)));
                     if (!n) continue;
                     if (*n != std::floor(*n) || *n < 1 || *n > 16384)
                         r_.error(res->array[size_t(i)], index_path(p, size_t(i)), "resolution must be an integer in [1, 16384]");
@@ -577,6 +608,8 @@ class SceneBuilder {
     }
 
     void read_mesh(const Value& s, const std::string& path, const Transform& xf, std::optional<uint32_t> mat, const Emission& emission) {
+        // Every key is read before the first early return, so a missing file is the only message.
+        const bool smooth = r_.get_bool(s, "smooth_normals", path, false);
         auto file = r_.get_string(s, "file", path, true);
         if (!file) return;
         std::string resolved = r_.resolve(*file);
@@ -588,7 +621,6 @@ class SceneBuilder {
             r_.error(at, fpath, "mesh file '" + resolved + "' does not exist");
             return;
         }
-        const bool smooth = r_.get_bool(s, "smooth_normals", path, false);
         int errors_before = r_.diag().error_count();
         if (ext == ".obj") {
             auto obj = load_obj(resolved, r_.diag());
@@ -668,6 +700,7 @@ class SceneBuilder {
             if (!r_.expect_object(s, p, "a shape")) continue;
             auto type = r_.get_string(s, "type", p, true);
             if (!type) continue;
+            const size_t lights_before = scene_.lights.size();
             auto mat = shape_material(s, p);
             Emission emission = read_emission(s, p);
             Transform xf;
@@ -737,6 +770,7 @@ class SceneBuilder {
             }
             r_.check_keys(s, p, "a " + *type + " shape", keys);
             ++scene_.shape_count;
+            if (scene_.lights.size() > lights_before) ++scene_.emitting_shape_count;
             // A few bytes of JSON can ask for any number of subdivided teapots: stop at the limit
             // rather than at the machine's memory (and before 32-bit vertex indices wrap).
             if (scene_.triangle_count() > max_triangles_ || scene_.positions.size() > max_triangles_ * 3) {

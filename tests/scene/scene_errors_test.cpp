@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <unistd.h>
 
 #include "scene/scene_loader.h"
@@ -26,6 +27,16 @@ std::string errors_of(const std::string& text, const std::string& base_dir = "")
 }
 
 std::string with_camera(const std::string& rest) { return "{\n" + std::string(camera) + ",\n" + rest + "\n}"; }
+
+// Loads text that must load and returns its warnings.
+std::string warnings_of(const std::string& text) {
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto scene = load_scene_from_string(text, "s.json", "", diag, opt);
+    EXPECT_NE(scene, nullptr) << "should load:\n" << text << "\n" << diag.to_string();
+    return diag.to_string();
+}
 
 }  // namespace
 
@@ -82,6 +93,78 @@ TEST(SceneErrors, NaNIsNotValidJson) {
 TEST(SceneErrors, MissingMeshFileShowsTheResolvedPath) {
     std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj"}])"), "/tmp/scenes");
     EXPECT_EQ(e, "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n");
+}
+
+TEST(SceneErrors, MissingMeshFileIsTheOnlyMessageBesideOtherValidKeys) {
+    // The mesh reader stops at the missing file; its other keys are still known ones.
+    std::string e = errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj", "smooth_normals": true, "two_sided": true}])"),
+                              "/tmp/scenes");
+    EXPECT_EQ(e, "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n");
+    // The other early returns: no 'file' at all, and a format the loader does not read.
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "mesh", "smooth_normals": true}])")),
+              "s.json:3:12: error: missing required key 'file' (at shapes[0])\n");
+    const auto dir = std::filesystem::temp_directory_path() / ("neumann_mesh_keys_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "part.stl") << "solid x\nendsolid x\n";
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "part.stl", "smooth_normals": false}])"), dir.string()),
+              "s.json:3:37: error: unsupported mesh format '.stl' (expected .obj or .ply) (at shapes[0].file)\n");
+    // A really unknown key next to a missing file is still reported.
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "mesh", "file": "nothere.obj", "smooth_normal": true}])"), "/tmp/scenes"),
+              "s.json:3:37: error: mesh file '/tmp/scenes/nothere.obj' does not exist (at shapes[0].file)\n"
+              "s.json:3:52: error: unknown key 'smooth_normal' for a mesh shape; did you mean 'smooth_normals'? (at shapes[0].smooth_normal)\n");
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+}
+
+TEST(SceneErrors, NumbersBeyondTheFloatRangeAreErrorsWhereverTheyAre) {
+    const std::string tail = " is out of the range of a float (largest magnitude 3.40282347e+38)";
+    EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 1e39], "intensity": 1}])")),
+              "s.json:3:49: error: number 1e+39" + tail + " (at lights[0].position[2])\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "sphere", "radius": 1e39}])")),
+              "s.json:3:41: error: number 1e+39" + tail + " (at shapes[0].radius)\n");
+    // Not "degenerate": the vertex itself is wrong.
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "quad", "vertices": [[0, 0, 0], [1, 0, 0], [1, 1e39, 0], [0, 1, 0]]}])")),
+              "s.json:3:68: error: number 1e+39" + tail + " (at shapes[0].vertices[2][1])\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "sphere", "emission": -4e38}])")),
+              "s.json:3:43: error: number -4e+38" + tail + " (at shapes[0].emission)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("materials": {"m": {"type": "diffuse", "albedo": [0.5, 1e300, 0.5]}})")),
+              "s.json:3:56: error: number 1e+300" + tail + " (at materials.m.albedo[1])\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "disk", "transform": {"scale": 1e39}}])")),
+              "s.json:3:52: error: number 1e+39" + tail + " (at shapes[0].transform.scale)\n");
+    EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "disk", "transform": {"matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,5e38,1]}}])")),
+              "s.json:3:85: error: number 5e+38" + tail + " (at shapes[0].transform.matrix[14])\n");
+    EXPECT_EQ(errors_of("{\"camera\": {\"position\": [0, 0, 5], \"look_at\": [0, 0, 0], \"fov\": 1e39}}"),
+              "s.json:1:65: error: number 1e+39" + tail + " (at camera.fov)\n");
+    // Integers keep their own range check (and are never converted to float on the way).
+    EXPECT_EQ(errors_of(with_camera(R"("sampler": {"spp": 1e39})")),
+              "s.json:3:20: error: 'spp' must be in [1, 16777216], got 1e+39 (at sampler.spp)\n");
+}
+
+TEST(SceneLoading, TheLargestFloatsAreAccepted) {
+    // 3.4028235e38 rounds to FLT_MAX; the control for the overflow errors above.
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto s = load_scene_from_string(with_camera(R"("lights": [{"type": "point", "position": [-3.4028235e38, 0, 3.4028235e38], "intensity": 1}])"),
+                                    "s.json", "", diag, opt);
+    ASSERT_TRUE(s) << diag.to_string();
+    const auto& p = std::get<PointLight>(s->lights.at(0)).position;
+    EXPECT_EQ(p.x, -std::numeric_limits<float>::max());
+    EXPECT_EQ(p.z, std::numeric_limits<float>::max());
+    EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 3.4028236e38], "intensity": 1}])")),
+              "s.json:3:49: error: number 3.4028236e+38 is out of the range of a float (largest magnitude 3.40282347e+38) (at lights[0].position[2])\n");
+}
+
+TEST(SceneLoading, ASceneWithoutLightsIsWarnedAbout) {
+    const std::string warning = "s.json:1:1: warning: the scene has no lights and no emitting shapes; it will render black\n";
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "sphere"}])")), warning);
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "sphere", "emission": 0}], "lights": [])")), warning);
+    // Anything that emits silences it: an environment, a point light, an emitting shape.
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "sphere"}], "lights": [{"type": "environment", "radiance": 0.5}])")), "");
+    EXPECT_EQ(warnings_of(with_camera(R"("lights": [{"type": "point", "position": [0, 1, 0], "intensity": 1}])")), "");
+    EXPECT_EQ(warnings_of(with_camera(R"("shapes": [{"type": "disk", "emission": 1}])")), "");
+    // The debug views need no light.
+    EXPECT_EQ(warnings_of(with_camera(R"("integrator": {"type": "ao"}, "shapes": [{"type": "sphere"}])")), "");
 }
 
 TEST(SceneErrors, MissingCamera) {
@@ -155,7 +238,7 @@ TEST(SceneLoading, TheIssueExampleLoads) {
 }
 
 TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
-    // 32 patches x 8^2 x 2 = 4096 triangles per teapot: the third one crosses a 10000 limit, and
+    // 32 patches x 8^2 x 2 - 8 x 8 pole cells = 4032 triangles per teapot: the third one crosses a 10000 limit, and
     // loading stops there instead of going on to the tenth.
     std::string shapes = R"("shapes": [)";
     for (int i = 0; i < 10; ++i) shapes += std::string(i ? ", " : "") + R"({"type": "teapot"})";
@@ -165,7 +248,7 @@ TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
     opt.max_triangles = 10000;
     EXPECT_EQ(load_scene_from_string(with_camera(shapes + "]"), "s.json", "", diag, opt), nullptr);
     EXPECT_EQ(diag.to_string(),
-              "s.json:3:52: error: the scene has 12288 triangles after this shape, more than the limit of 10000 (at shapes[2])\n");
+              "s.json:3:52: error: the scene has 12096 triangles after this shape, more than the limit of 10000 (at shapes[2])\n");
 }
 
 TEST(SceneErrors, DevicesAreNotReadAsFiles) {
