@@ -11,6 +11,7 @@
 #include "math/rng.h"
 #include "scene/loaders/read_file.h"
 #include "test_paths.h"
+#include "tga_rgba.h"
 
 using namespace neumann;
 
@@ -395,4 +396,40 @@ TEST(ImageIo, PngWithAnEmptyIdatChunkDecodesAsWithout) {
     ASSERT_TRUE(a && b) << error;
     ASSERT_EQ(a->pixels.size(), b->pixels.size());
     for (size_t i = 0; i < a->pixels.size(); ++i) EXPECT_EQ(a->pixels[i].g, b->pixels[i].g);
+}
+
+TEST(ImageIo, CoverageIsTheAlphaChannelOrElseTheLuminance) {
+    test::ScratchDir dir("coverage");
+    // RGBA: colour and alpha disagree on purpose, so reading the wrong one shows.
+    std::vector<uint8_t> rgba;
+    for (int i = 0; i < 4; ++i) {
+        const uint8_t a[4] = {0, 51, 204, 255};
+        rgba.insert(rgba.end(), {uint8_t(255 - a[i]), 128, 7, a[i]});
+    }
+    test::write_tga_rgba(dir.file("mask.tga"), 2, 2, rgba);
+    Diagnostics d;
+    auto img = read_image_coverage(dir.file("mask.tga"), d);
+    ASSERT_TRUE(img) << d.to_string();
+    ASSERT_EQ(img->width, 2);
+    EXPECT_EQ(img->at(0, 0), Spectrum(0.0f));
+    EXPECT_EQ(img->at(1, 0), Spectrum(51 / 255.0f));
+    EXPECT_EQ(img->at(0, 1), Spectrum(204 / 255.0f));
+    EXPECT_EQ(img->at(1, 1), Spectrum(1.0f));
+    // Without alpha: the undecoded grey value (no sRGB curve), here of a PNG the writer encoded.
+    Image grey(2, 1);
+    grey.at(0, 0) = Spectrum(0.0f);
+    grey.at(1, 0) = Spectrum(1.0f);
+    std::string err;
+    ASSERT_TRUE(write_image(dir.file("grey.png"), grey, err)) << err;
+    auto g = read_image_coverage(dir.file("grey.png"), d);
+    ASSERT_TRUE(g) << d.to_string();
+    EXPECT_EQ(g->at(0, 0), Spectrum(0.0f));
+    EXPECT_EQ(g->at(1, 0), Spectrum(1.0f));
+    // HDR formats: the luminance.
+    Image hdr(1, 1);
+    hdr.at(0, 0) = Spectrum(0.2f, 0.6f, 0.9f);
+    ASSERT_TRUE(write_image(dir.file("c.pfm"), hdr, err)) << err;
+    auto h = read_image_coverage(dir.file("c.pfm"), d);
+    ASSERT_TRUE(h) << d.to_string();
+    EXPECT_FLOAT_EQ(h->at(0, 0).r, Spectrum(0.2f, 0.6f, 0.9f).luminance());
 }

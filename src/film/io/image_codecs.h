@@ -12,6 +12,8 @@ std::optional<Image> decode_exr(std::string_view bytes, std::string& error);
 std::optional<Image> decode_pfm(std::string_view bytes, std::string& error);
 std::optional<Image> decode_rgbe(std::string_view bytes, std::string& error);
 std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error);  // stb_image
+/// Coverage into r = g = b: the alpha channel when there is one, else the luminance (no sRGB decode).
+std::optional<Image> decode_ldr_coverage(std::string_view bytes, std::string& error);
 
 bool encode_exr(const Image& img, bool half, std::string& out, std::string& error);
 bool encode_pfm(const Image& img, std::string& out, std::string& error);

@@ -35,7 +35,9 @@ std::string lower_extension(const std::string& path) {
 
 bool is_ldr_ext(std::string_view e) { return e == "png" || e == "jpg" || e == "jpeg" || e == "bmp" || e == "tga"; }
 
-std::optional<Image> read_any(const std::string& path, bool srgb, Diagnostics& diag) {
+enum class Decode { Srgb, Raw, Coverage };
+
+std::optional<Image> read_any(const std::string& path, Decode mode, Diagnostics& diag) {
     const SourceLoc at{path, 0, 0, {}};
     const std::string ext = lower_extension(path);
     if (ext != "exr" && ext != "pfm" && ext != "hdr" && !is_ldr_ext(ext)) {
@@ -49,7 +51,14 @@ std::optional<Image> read_any(const std::string& path, bool srgb, Diagnostics& d
         diag.error(at, error);
         return std::nullopt;
     }
-    auto img = decode_image(*bytes, ext, srgb, error);
+    std::optional<Image> img;
+    if (mode == Decode::Coverage && is_ldr_ext(ext)) {
+        img = detail::decode_ldr_coverage(*bytes, error);
+    } else {
+        img = decode_image(*bytes, ext, mode == Decode::Srgb, error);
+        if (img && mode == Decode::Coverage)
+            for (Spectrum& p : img->pixels) p = Spectrum(p.luminance());
+    }
     if (!img) diag.error(at, "cannot read image '" + resolved_path(path) + "': " + error);
     return img;
 }
@@ -93,9 +102,13 @@ std::optional<Image> decode_image(std::string_view bytes, std::string_view ext, 
     return img;
 }
 
-std::optional<Image> read_image(const std::string& path, Diagnostics& diag) { return read_any(path, true, diag); }
+std::optional<Image> read_image(const std::string& path, Diagnostics& diag) { return read_any(path, Decode::Srgb, diag); }
 
-std::optional<Image> read_image_raw_ldr(const std::string& path, Diagnostics& diag) { return read_any(path, false, diag); }
+std::optional<Image> read_image_raw_ldr(const std::string& path, Diagnostics& diag) { return read_any(path, Decode::Raw, diag); }
+
+std::optional<Image> read_image_coverage(const std::string& path, Diagnostics& diag) {
+    return read_any(path, Decode::Coverage, diag);
+}
 
 bool write_image(const std::string& path, const Image& img, std::string& error, const ImageWriteOptions& options) {
     if (img.width <= 0 || img.height <= 0 || img.pixels.size() != size_t(img.width) * size_t(img.height)) {

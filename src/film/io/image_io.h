@@ -18,6 +18,11 @@ std::optional<Image> read_image(const std::string& path, Diagnostics& diag);
 /// (for data textures: bump, roughness). HDR formats read exactly as with read_image.
 std::optional<Image> read_image_raw_ldr(const std::string& path, Diagnostics& diag);
 
+/// Reads the coverage (opacity) of a cut-out mask into r = g = b, as raw values in [0, 1]: the
+/// alpha channel of a PNG/TGA/BMP with one (grey + alpha or RGBA), otherwise the luminance of the
+/// undecoded values (a grey mask, or a colour image). HDR formats give their luminance.
+std::optional<Image> read_image_coverage(const std::string& path, Diagnostics& diag);
+
 struct ImageWriteOptions {
     bool exr_half = false;  // EXR pixel type: 16-bit half (smaller) or 32-bit float (lossless)
 };

@@ -92,26 +92,25 @@ std::string without_empty_png_idat(std::string_view b) {
     return out;
 }
 
-}  // namespace
-
-std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error) {
-    if (bytes.size() > size_t(INT_MAX)) { error = "file too large"; return std::nullopt; }
+/// The checks every stb decode goes through first (see the two workarounds above, and the size
+/// limits below). Returns false with error set; bytes may be replaced by the cleaned copy.
+bool check_ldr(std::string_view& bytes, std::string& cleaned, int& w, int& h, int& n, std::string& error) {
+    if (bytes.size() > size_t(INT_MAX)) { error = "file too large"; return false; }
     if (std::string jpeg_error = check_jpeg_huffman_tables(bytes); !jpeg_error.empty()) {
         error = jpeg_error;
-        return std::nullopt;
+        return false;
     }
-    const std::string cleaned = without_empty_png_idat(bytes);
+    cleaned = without_empty_png_idat(bytes);
     if (!cleaned.empty()) bytes = cleaned;
     const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
     const int len = int(bytes.size());
-    int w = 0, h = 0, n = 0;
     if (!stbi_info_from_memory(data, len, &w, &h, &n)) {
         error = std::string("corrupt or unsupported image (") + stbi_failure_reason() + ")";
-        return std::nullopt;
+        return false;
     }
     if (w <= 0 || h <= 0 || int64_t(w) * int64_t(h) > (int64_t(1) << 28)) {
         error = "invalid image size " + std::to_string(w) + "x" + std::to_string(h);
-        return std::nullopt;
+        return false;
     }
     // A few bytes of run-length TGA (or deflate, or JPEG) can claim any size, and decoding what the
     // data cannot hold only allocates gigabytes and spins (a 33-byte TGA claimed 2047x62975; found
@@ -122,8 +121,19 @@ std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::s
         pixels > std::max<int64_t>(int64_t(1) << 20, int64_t(bytes.size()) * 1100)) {
         error = "image claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels from only " +
                 std::to_string(bytes.size()) + " bytes (truncated or corrupt)";
-        return std::nullopt;
+        return false;
     }
+    return true;
+}
+
+}  // namespace
+
+std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error) {
+    std::string cleaned;
+    int w = 0, h = 0, n = 0;
+    if (!check_ldr(bytes, cleaned, w, h, n, error)) return std::nullopt;
+    const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+    const int len = int(bytes.size());
     Image img(w, h);
     if (stbi_is_16_bit_from_memory(data, len)) {
         stbi_us* px = stbi_load_16_from_memory(data, len, &w, &h, &n, 3);
@@ -142,6 +152,31 @@ std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::s
     for (int i = 0; i < 256; ++i) lut[i] = srgb_decode ? srgb_to_linear(float(i) / 255.0f) : float(i) / 255.0f;
     for (size_t i = 0; i < img.pixels.size(); ++i)
         img.pixels[i] = {lut[px[3 * i]], lut[px[3 * i + 1]], lut[px[3 * i + 2]]};
+    stbi_image_free(px);
+    return img;
+}
+
+std::optional<Image> decode_ldr_coverage(std::string_view bytes, std::string& error) {
+    std::string cleaned;
+    int w = 0, h = 0, n = 0;
+    if (!check_ldr(bytes, cleaned, w, h, n, error)) return std::nullopt;
+    const auto* data = reinterpret_cast<const stbi_uc*>(bytes.data());
+    const int len = int(bytes.size());
+    // Grey + alpha and RGBA masks keep coverage in alpha; a mask without alpha is its grey value
+    // (stb converts colour to luminance when asked for one channel).
+    const bool has_alpha = n == 2 || n == 4;
+    const int want = has_alpha ? 2 : 1;
+    Image img(w, h);
+    if (stbi_is_16_bit_from_memory(data, len)) {
+        stbi_us* px = stbi_load_16_from_memory(data, len, &w, &h, &n, want);
+        if (!px) { error = std::string("corrupt image (") + stbi_failure_reason() + ")"; return std::nullopt; }
+        for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = Spectrum(px[size_t(want) * i + size_t(want - 1)] * (1.0f / 65535.0f));
+        stbi_image_free(px);
+        return img;
+    }
+    stbi_uc* px = stbi_load_from_memory(data, len, &w, &h, &n, want);
+    if (!px) { error = std::string("corrupt image (") + stbi_failure_reason() + ")"; return std::nullopt; }
+    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = Spectrum(float(px[size_t(want) * i + size_t(want - 1)]) / 255.0f);
     stbi_image_free(px);
     return img;
 }
