@@ -29,6 +29,19 @@ void Scene::finalize(AccelKind accel_kind) {
     has_vertex_normals_ = false;
     for (const Vec3f& n : normals)
         if (n.x != 0 || n.y != 0 || n.z != 0) { has_vertex_normals_ = true; break; }
+    material_flags_.assign(materials.size(), 0);
+    for (size_t i = 0; i < materials.size(); ++i) {
+        const Material& m = materials[i];
+        uint8_t f = 0;
+        if (m.alpha_texture.present() || m.opacity < Material::cutout_threshold) f |= k_cutout;
+        if (m.normal_texture.present() || m.bump_texture.present()) f |= k_perturbs_normal;
+        if (m.albedo_texture.present() || m.specular_texture.present() || m.exponent_texture.present()) f |= k_textured_bsdf;
+        if (m.alpha_texture.present() || (f & (k_perturbs_normal | k_textured_bsdf))) f |= k_uses_uv;
+        material_flags_[i] = f;
+    }
+    has_cutouts_ = false;
+    for (uint32_t m : tri_material)
+        if (m < material_flags_.size() && (material_flags_[m] & k_cutout)) { has_cutouts_ = true; break; }
     for (const auto& s : spheres) {
         bounds_.extend(s.center - Vec3f(s.radius));
         bounds_.extend(s.center + Vec3f(s.radius));
@@ -68,10 +81,38 @@ bool intersect_sphere(const Sphere& s, const Ray& ray, float tmax, float& t_out)
 
 }  // namespace
 
+bool Scene::is_cutout(uint32_t prim, float u, float v) const {
+    const uint32_t mi = tri_material[prim];
+    if (!(material_flags_[mi] & k_cutout)) return false;
+    const Material& m = materials[mi];
+    float coverage = m.opacity;
+    if (m.alpha_texture.present()) {
+        const uint32_t* idx = &indices[size_t(prim) * 3];
+        const Vec2f uv = (1 - u - v) * uvs[idx[0]] + u * uvs[idx[1]] + v * uvs[idx[2]];
+        coverage *= textures[size_t(m.alpha_texture.index)].lookup(m.alpha_texture.map(uv)).r;
+    }
+    // A fixed threshold rather than a stochastic test: the same ray sees the same holes whatever
+    // the sampler, thread count or integrator, and shadow rays agree with camera rays.
+    return coverage < Material::cutout_threshold;
+}
+
+bool Scene::intersect_past_cutouts(const Ray& ray, Hit& h) const {
+    // Restart from the same origin with tmin just past the hole: the same ray finds each triangle at
+    // the same t, so tmin strictly grows and every triangle is passed at most once (no endless loop,
+    // and no self-hit as an offset origin could give).
+    Ray r = ray;
+    do {
+        r.tmin = next_float_up(h.t);
+        if (!(r.tmin <= r.tmax) || !accel_->intersect(r, h)) return false;
+    } while (is_cutout(h.prim, h.u, h.v));
+    return true;
+}
+
 bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     // The accelerator rejects NaN/Inf rays itself; spheres reject them through the discriminant.
     Hit h;
     bool found = accel_->intersect(ray, h);
+    if (found && has_cutouts_ && is_cutout(h.prim, h.u, h.v)) found = intersect_past_cutouts(ray, h);
     float tmax = found ? h.t : ray.tmax;
     int sphere_hit = -1;
     for (size_t i = 0; i < spheres.size(); ++i) {
@@ -121,18 +162,74 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
             ns = dot(n, hit.ng) < 0 ? -n : n;
         }
     }
-    hit.ns = ns;
     hit.material = tri_material[h.prim];
     // Texture coordinates only matter to textured materials.
-    hit.uv = materials[hit.material].albedo_texture >= 0 ? b0 * uvs[idx[0]] + b1 * uvs[idx[1]] + b2 * uvs[idx[2]] : Vec2f(0, 0);
+    const uint8_t flags = material_flags_[hit.material];
+    hit.uv = flags & k_uses_uv ? b0 * uvs[idx[0]] + b1 * uvs[idx[1]] + b2 * uvs[idx[2]] : Vec2f(0, 0);
+    if (flags & k_perturbs_normal) ns = mapped_normal(materials[hit.material], idx, ns, hit.ng, hit.uv);
+    hit.ns = ns;
     hit.light = tri_light[h.prim];
     hit.prim = h.prim;
     hit.shading = Frame(ns);
     return true;
 }
 
+Vec3f Scene::mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& ns, const Vec3f& ng, Vec2f uv) const {
+    // dp/du and dp/dv of the triangle from its positions and uvs (solving dp = dpdu du + dpdv dv on
+    // two edges); without a usable uv parametrisation there is no tangent frame to map in.
+    const Vec3f &p0 = positions[idx[0]], &p1 = positions[idx[1]], &p2 = positions[idx[2]];
+    const Vec2f d02 = uvs[idx[0]] - uvs[idx[2]], d12 = uvs[idx[1]] - uvs[idx[2]];
+    const float det = d02.x * d12.y - d02.y * d12.x;
+    if (!(std::abs(det) > 1e-12f)) return ns;
+    const Vec3f e02 = p0 - p2, e12 = p1 - p2;
+    const Vec3f dpdu = (d12.y * e02 - d02.y * e12) / det;
+    const Vec3f dpdv = (d02.x * e12 - d12.x * e02) / det;
+    // The tangents projected into the shading plane, so interpolated normals stay smooth.
+    Vec3f tu = dpdu - ns * dot(ns, dpdu), tv = dpdv - ns * dot(ns, dpdv);
+    if (!(length_squared(tu) > 0) || !(length_squared(tv) > 0)) return ns;
+    Vec3f n = ns;
+    if (m.normal_texture.present()) {
+        // Tangent space: x along +u, y along +v (flipped with mirrored uvs), z along ns.
+        const Spectrum c = textures[size_t(m.normal_texture.index)].lookup(m.normal_texture.map(uv));
+        const Vec3f t = normalize(tu);
+        Vec3f b = cross(ns, t);
+        if (dot(b, tv) < 0) b = -b;
+        n = t * (2 * c.r - 1) + b * (2 * c.g - 1) + ns * (2 * c.b - 1);
+    }
+    if (m.bump_texture.present()) {
+        // Displacement d = bump_scale * h(u, v) along n: the surface p + d n has tangents
+        // tu + dd/du n and tv + dd/dv n (the dn/du terms are dropped: heights are small), and its
+        // normal is their cross product. Derivatives by central differences one texel wide.
+        const Texture& tex = textures[size_t(m.bump_texture.index)];
+        const TextureRef& ref = m.bump_texture;
+        const Vec2f st = ref.map(uv);
+        const float ds = 0.5f / float(std::max(tex.image.width, 1)), dt = 0.5f / float(std::max(tex.image.height, 1));
+        auto h = [&](float s, float t) { return tex.lookup(Vec2f(s, t)).luminance(); };
+        const float dd_du = m.bump_scale * (h(st.x + ds, st.y) - h(st.x - ds, st.y)) / (2 * ds) * ref.scale.x;
+        const float dd_dv = m.bump_scale * (h(st.x, st.y + dt) - h(st.x, st.y - dt)) / (2 * dt) * ref.scale.y;
+        const float len = length(n);
+        if (len > 0) {
+            const Vec3f nn = n / len;
+            const Vec3f base = cross(tu, tv);
+            const Vec3f bumped = cross(tu + nn * dd_du, tv + nn * dd_dv);
+            n = dot(base, ns) < 0 ? -bumped : bumped;
+        }
+    }
+    // Keep the SurfaceHit contract (ns in the hemisphere of ng); a map that tilts the normal
+    // below the surface is ignored there.
+    const float len2 = length_squared(n);
+    if (!(len2 > 0) || !std::isfinite(len2)) return ns;
+    n = n / std::sqrt(len2);
+    return dot(n, ng) > 1e-4f ? n : ns;
+}
+
 bool Scene::occluded(const Ray& ray) const {
-    if (accel_->occluded(ray)) return true;
+    if (accel_->occluded(ray)) {
+        if (!has_cutouts_) return true;
+        // Something is on the ray; walk its closest hits to see whether all of them are holes.
+        Hit h;
+        if (accel_->intersect(ray, h) && (!is_cutout(h.prim, h.u, h.v) || intersect_past_cutouts(ray, h))) return true;
+    }
     for (const auto& s : spheres) {
         float t;
         if (intersect_sphere(s, ray, ray.tmax, t)) return true;
@@ -142,15 +239,29 @@ bool Scene::occluded(const Ray& ray) const {
 
 Bsdf Scene::bsdf_at(const SurfaceHit& hit) const {
     const Material& m = materials[hit.material];
-    if (m.albedo_texture < 0) return m.bsdf;
+    if (!(material_flags_[hit.material] & k_textured_bsdf)) return m.bsdf;
     Bsdf b = m.bsdf;
-    Spectrum tex = textures[size_t(m.albedo_texture)].lookup(hit.uv);
-    std::visit([&](auto& x) {
-        using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, Lambert>) x.albedo = x.albedo * tex;
-        else if constexpr (std::is_same_v<T, Phong>) x.kd = x.kd * tex;
-        else if constexpr (std::is_same_v<T, Plastic>) x.albedo = x.albedo * tex;
-    }, b);
+    if (m.albedo_texture.present()) {
+        Spectrum tex = textures[size_t(m.albedo_texture.index)].lookup(m.albedo_texture.map(hit.uv));
+        std::visit([&](auto& x) {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, Lambert>) x.albedo = x.albedo * tex;
+            else if constexpr (std::is_same_v<T, Phong>) x.kd = x.kd * tex;
+            else if constexpr (std::is_same_v<T, Plastic>) x.albedo = x.albedo * tex;
+        }, b);
+    }
+    if (m.specular_texture.present() || m.exponent_texture.present()) {
+        if (Phong* ph = std::get_if<Phong>(&b)) {
+            if (m.specular_texture.present())
+                ph->ks = ph->ks * textures[size_t(m.specular_texture.index)].lookup(m.specular_texture.map(hit.uv));
+            if (m.exponent_texture.present())
+                ph->exponent *= textures[size_t(m.exponent_texture.index)].lookup(m.exponent_texture.map(hit.uv)).r;
+            // kd + ks <= 1 per texel keeps the lobe pair energy-conserving (the loader scales
+            // constant colours the same way).
+            const float total = (ph->kd + ph->ks).max_component();
+            if (total > 1) { ph->kd = ph->kd / total; ph->ks = ph->ks / total; }
+        }
+    }
     return b;
 }
 

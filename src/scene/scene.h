@@ -24,11 +24,33 @@ struct Texture {
     Spectrum lookup(Vec2f uv) const;
 };
 
-/// A material: a BSDF prototype whose diffuse albedo may come from a texture.
+/// A texture as one material slot uses it: which image, and the uv transform of MTL's -s/-o.
+struct TextureRef {
+    int index = -1;  // into Scene::textures, or -1
+    Vec2f scale{1, 1}, offset{0, 0};
+    TextureRef() = default;
+    TextureRef(int i) : index(i) {}  // NOLINT(google-explicit-constructor): an index, identity transform
+    bool present() const { return index >= 0; }
+    Vec2f map(Vec2f uv) const { return {uv.x * scale.x + offset.x, uv.y * scale.y + offset.y}; }
+};
+
+/// A material: a BSDF prototype whose parameters and shading normal may come from textures.
+/// Every map is optional; Scene::finalize records which ones a material has, so that
+/// intersect and bsdf_at do nothing extra for materials without them.
 struct Material {
     std::string name;
     Bsdf bsdf;
-    int albedo_texture = -1;  // index into Scene::textures, or -1
+    TextureRef albedo_texture;    // multiplies the diffuse albedo (linear RGB)
+    TextureRef alpha_texture;     // coverage in r (raw [0, 1]); times opacity, below 0.5 is a hole
+    float opacity = 1;            // constant coverage; below 0.5 without a map the surface is invisible
+    TextureRef normal_texture;    // tangent-space normal map, raw: (0.5, 0.5, 1) is the unperturbed normal
+    TextureRef bump_texture;      // height map (luminance, raw [0, 1]) ...
+    float bump_scale = 1;         // ... times this, in scene units along the shading normal
+    TextureRef specular_texture;  // multiplies Phong ks (linear RGB)
+    TextureRef exponent_texture;  // multiplies the Phong exponent (r, raw)
+
+    /// Coverage below this makes a hit a hole that closest-hit and shadow rays pass through.
+    static constexpr float cutout_threshold = 0.5f;
 };
 
 struct Sphere {
@@ -105,7 +127,21 @@ class Scene {
     /// The BSDF at a hit, with textures applied.
     Bsdf bsdf_at(const SurfaceHit& hit) const;
 
+    /// Whether triangle prim at barycentrics (u, v) is a hole of its material's cut-out.
+    bool is_cutout(uint32_t prim, float u, float v) const;
+
   private:
+    // What each material needs at a hit, so that plain materials skip every texture branch.
+    enum MaterialFlag : uint8_t { k_uses_uv = 1, k_cutout = 2, k_perturbs_normal = 4, k_textured_bsdf = 8 };
+    std::vector<uint8_t> material_flags_;  // per material, set by finalize
+    bool has_cutouts_ = false;             // some triangle's material is a cut-out
+
+    /// Continues the accelerator's closest hit h, a hole, past every further hole; false when
+    /// nothing opaque is left on the ray.
+    bool intersect_past_cutouts(const Ray& ray, Hit& h) const;
+    /// The shading normal with the material's normal and bump maps applied (triangles only).
+    Vec3f mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& ns, const Vec3f& ng, Vec2f uv) const;
+
     std::unique_ptr<Accel> accel_;
     Bounds3f bounds_;
     bool has_vertex_normals_ = false;  // false: shading normals are the geometric ones

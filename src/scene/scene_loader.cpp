@@ -550,30 +550,65 @@ class SceneBuilder {
         }
     }
 
-    Bsdf bsdf_from_mtl(const ObjMaterial& m, int& texture, const Value& at, const std::string& path) {
-        if (!m.map_kd.empty()) {
-            texture = texture_cache_.count(m.map_kd) ? texture_cache_[m.map_kd] : -1;
-            if (texture < 0) {
-                Diagnostics local;
-                auto img = read_image(m.map_kd, local);
-                if (img) {
-                    scene_.textures.push_back(Texture{std::move(*img), m.map_kd});
-                    texture = int(scene_.textures.size() - 1);
-                    texture_cache_[m.map_kd] = texture;
-                } else {
-                    r_.warning(at, path, "cannot read texture '" + m.map_kd + "' of material '" + m.name + "'; using its Kd colour");
-                }
+    enum class TexelData { Colour, Raw, Coverage };
+
+    /// One MTL map as a texture slot, read once per file and meaning (colour maps are sRGB-decoded,
+    /// data maps are not). An unreadable file is a warning; the slot then stays empty.
+    TextureRef mtl_texture(const ObjTexture& t, TexelData kind, const ObjMaterial& m, const char* fallback,
+                           const Value& at, const std::string& path) {
+        if (t.empty()) return {};
+        // Colour maps share the cache entry of JSON textures; the same file as data is another image.
+        const std::string key = kind == TexelData::Colour ? t.file : t.file + (kind == TexelData::Raw ? "\n(raw)" : "\n(coverage)");
+        int id = -1;
+        if (auto it = texture_cache_.find(key); it != texture_cache_.end()) {
+            id = it->second;
+        } else {
+            Diagnostics local;
+            auto img = kind == TexelData::Colour ? read_image(t.file, local)
+                     : kind == TexelData::Raw    ? read_image_raw_ldr(t.file, local)
+                                                 : read_image_coverage(t.file, local);
+            if (!img) {
+                r_.warning(at, path, "cannot read texture '" + t.file + "' of material '" + m.name + "' (" +
+                                         t.loc.to_string() + "); " + fallback);
+                return {};
             }
+            scene_.textures.push_back(Texture{std::move(*img), t.file});
+            id = int(scene_.textures.size() - 1);
+            texture_cache_[key] = id;
         }
-        if (m.illum == 5) return Mirror{.reflectance = m.ks.is_black() ? Spectrum(1.0f) : m.ks};
-        if (m.illum == 7 || m.illum == 4 || m.illum == 6) return Dielectric{.eta = m.ni > 0 ? m.ni : 1.5f};
-        if (!m.ks.is_black() && m.ns > 0) {
-            Spectrum kd = m.kd, ks = m.ks;
+        TextureRef ref(id);
+        ref.scale = t.scale;
+        ref.offset = t.offset;
+        return ref;
+    }
+
+    Material material_from_mtl(const ObjMaterial& m, const Value& at, const std::string& path) {
+        Material out;
+        out.name = m.name;
+        out.albedo_texture = mtl_texture(m.map_kd, TexelData::Colour, m, "using its Kd colour", at, path);
+        const bool glass = m.illum == 7 || m.illum == 4 || m.illum == 6;
+        // Glass models its own transparency, which is what d usually says there; elsewhere d is
+        // a constant cut-out (no blending).
+        out.opacity = glass ? 1.0f : m.d;
+        out.alpha_texture = mtl_texture(m.map_d, TexelData::Coverage, m, "the surface stays opaque", at, path);
+        out.normal_texture = mtl_texture(m.normal, TexelData::Raw, m, "its normal map is ignored", at, path);
+        out.bump_texture = mtl_texture(m.bump, TexelData::Raw, m, "its bump map is ignored", at, path);
+        out.bump_scale = m.bump.bump_multiplier;
+        if (m.illum == 5) { out.bsdf = Mirror{.reflectance = m.ks.is_black() ? Spectrum(1.0f) : m.ks}; return out; }
+        if (glass) { out.bsdf = Dielectric{.eta = m.ni > 0 ? m.ni : 1.5f}; return out; }
+        if ((!m.ks.is_black() || !m.map_ks.empty()) && m.ns > 0) {
+            out.specular_texture = mtl_texture(m.map_ks, TexelData::Colour, m, "using its Ks colour", at, path);
+            out.exponent_texture = mtl_texture(m.map_ns, TexelData::Raw, m, "using its Ns exponent", at, path);
+            // map_Ks multiplies Ks; a map with Ks black (or absent) stands for the colour itself.
+            Spectrum kd = m.kd, ks = out.specular_texture.present() && m.ks.is_black() ? Spectrum(1.0f) : m.ks;
+            // kd + ks <= 1; with a specular map bsdf_at scales per texel instead.
             float total = (kd + ks).max_component();
-            if (total > 1) { kd = kd / total; ks = ks / total; }
-            return Phong{.kd = kd, .ks = ks, .exponent = m.ns};
+            if (total > 1 && !out.specular_texture.present()) { kd = kd / total; ks = ks / total; }
+            out.bsdf = Phong{.kd = kd, .ks = ks, .exponent = m.ns};
+            return out;
         }
-        return Lambert{.albedo = texture >= 0 ? Spectrum(1.0f) : m.kd};
+        out.bsdf = Lambert{.albedo = out.albedo_texture.present() ? Spectrum(1.0f) : m.kd};
+        return out;
     }
 
     void read_mesh(const Value& s, const std::string& path, const Transform& xf, std::optional<uint32_t> mat, const Emission& emission) {
@@ -608,9 +643,10 @@ class SceneBuilder {
                 const std::string& name = obj->mesh.material_names[i];
                 for (const ObjMaterial& m : obj->materials) {
                     if (m.name != name) continue;
-                    int texture = -1;
-                    Bsdf b = bsdf_from_mtl(m, texture, at, fpath);
-                    slot_material[i] = add_material(name, b, texture);
+                    Material mat = material_from_mtl(m, at, fpath);
+                    mat.name = name;
+                    scene_.materials.push_back(std::move(mat));
+                    slot_material[i] = uint32_t(scene_.materials.size() - 1);
                     if (!m.ke.is_black() && !emission.present) slot_emission[i] = Emission{m.ke, emission.two_sided, true};
                     break;
                 }

@@ -150,7 +150,7 @@ TEST(Obj, MtllibIsParsedRelativeToTheObjFolder) {
     EXPECT_EQ(red.ns, 25.0f);
     EXPECT_EQ(red.ni, 1.33f);
     EXPECT_EQ(red.illum, 7);
-    EXPECT_EQ(red.map_kd, dir.str() + "/tex/red.png");
+    EXPECT_EQ(red.map_kd.file, dir.str() + "/tex/red.png");
     EXPECT_EQ(red.loc.file, dir.file("m.mtl"));
     EXPECT_EQ(red.loc.line, 2u);
     const ObjMaterial& lamp = r->materials[1];
@@ -273,4 +273,123 @@ TEST(ObjErrors, TruncationNeverCrashes) {
             EXPECT_TRUE(d.has_errors());
         }
     }
+}
+
+// ---- MTL maps, opacity and the statements still unsupported ----
+
+namespace {
+
+::testing::AssertionResult same_uv(Vec2f a, Vec2f b) {
+    if (a.x == b.x && a.y == b.y) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "(" << a.x << ", " << a.y << ") != (" << b.x << ", " << b.y << ")";
+}
+
+std::vector<ObjMaterial> mtl_ok(std::string_view text, Diagnostics& d) {
+    std::vector<ObjMaterial> mats;
+    EXPECT_TRUE(parse_mtl(text, "m.mtl", "/tex", mats, d)) << d.to_string();
+    return mats;
+}
+
+}  // namespace
+
+TEST(Mtl, MapsWithTheirOptions) {
+    Diagnostics d;
+    auto mats = mtl_ok("newmtl a\n"
+                       "map_Ks -o 0.25 0.5 0 spec.png\n"
+                       "map_Ns -s 2 3 1 -clamp off -blendu on -blendv off -boost 2 -texres 512 exp.png\n"
+                       "map_d -o 0.1 leaf mask.png\n"
+                       "bump -bm 0.2 height.png\n"
+                       "norm -s 4 normal map.png\n"
+                       "map_Kd -imfchan r -cc off -o 0.5 col.png\n",
+                       d);
+    ASSERT_EQ(mats.size(), 1u);
+    const ObjMaterial& m = mats[0];
+    EXPECT_EQ(m.map_ks.file, "/tex/spec.png");
+    EXPECT_TRUE(same_uv(m.map_ks.offset, Vec2f(0.25f, 0.5f)));
+    EXPECT_TRUE(same_uv(m.map_ks.scale, Vec2f(1, 1)));
+    EXPECT_EQ(m.map_ks.loc.line, 2u);
+    EXPECT_EQ(m.map_ns.file, "/tex/exp.png");
+    EXPECT_TRUE(same_uv(m.map_ns.scale, Vec2f(2, 3)));
+    // One -o number: v keeps its default; the file name may contain spaces.
+    EXPECT_EQ(m.map_d.file, "/tex/leaf mask.png");
+    EXPECT_TRUE(same_uv(m.map_d.offset, Vec2f(0.1f, 0)));
+    EXPECT_EQ(m.bump.file, "/tex/height.png");
+    EXPECT_EQ(m.bump.bump_multiplier, 0.2f);
+    // One -s number scales both axes.
+    EXPECT_EQ(m.normal.file, "/tex/normal map.png");
+    EXPECT_TRUE(same_uv(m.normal.scale, Vec2f(4, 4)));
+    EXPECT_EQ(m.map_kd.file, "/tex/col.png");
+    EXPECT_TRUE(same_uv(m.map_kd.offset, Vec2f(0.5f, 0)));
+    // -imfchan on a colour map is the only option above that changes anything and is not honoured.
+    EXPECT_EQ(d.to_string(), "m.mtl:7:8: warning: unsupported MTL 'map_Kd' option '-imfchan' (ignored)\n");
+}
+
+TEST(Mtl, BumpSpellingsAndCase) {
+    Diagnostics d;
+    auto mats = mtl_ok("newmtl a\nmap_Bump -bm 3 a.png\nnewmtl b\nmap_bump b.png\nnewmtl c\nMAP_KD c.png\nbump -imfchan l d.png\n", d);
+    ASSERT_EQ(mats.size(), 3u);
+    EXPECT_EQ(mats[0].bump.file, "/tex/a.png");
+    EXPECT_EQ(mats[0].bump.bump_multiplier, 3.0f);
+    EXPECT_EQ(mats[1].bump.file, "/tex/b.png");
+    EXPECT_EQ(mats[1].bump.bump_multiplier, 1.0f);
+    EXPECT_EQ(mats[2].map_kd.file, "/tex/c.png");
+    EXPECT_EQ(mats[2].bump.file, "/tex/d.png");  // luminance is what bump maps read: no warning
+    EXPECT_TRUE(d.entries().empty()) << d.to_string();
+}
+
+TEST(Mtl, DissolveAndTransparency) {
+    Diagnostics d;
+    auto mats = mtl_ok("newmtl a\nd 0.25\nnewmtl b\nTr 0.75\nnewmtl c\nTr 1\nd 1\nnewmtl d\nd 0.5\nTr 0.9\nnewmtl e\n", d);
+    ASSERT_EQ(mats.size(), 5u);
+    EXPECT_EQ(mats[0].d, 0.25f);
+    EXPECT_EQ(mats[1].d, 0.25f);  // Tr = 1 - d
+    EXPECT_EQ(mats[2].d, 1.0f);   // d wins over Tr (exporters that write Tr 1 for opaque)
+    EXPECT_EQ(mats[3].d, 0.5f);
+    EXPECT_EQ(mats[4].d, 1.0f);
+    EXPECT_TRUE(d.entries().empty()) << d.to_string();
+    Diagnostics d2;
+    auto clamped = mtl_ok("newmtl a\nd 1.5\n", d2);
+    EXPECT_EQ(clamped[0].d, 1.0f);
+    EXPECT_EQ(d2.to_string(), "m.mtl:2:1: warning: 'd' 1.500000 outside [0, 1]; clamped\n");
+}
+
+TEST(Mtl, UnsupportedStatementsWarnOncePerFileWithTheirLine) {
+    Diagnostics d;
+    auto mats = mtl_ok("newmtl a\n"
+                       "Ka 0.1 0.1 0.1\n"       // ambient: meaningless to a path tracer, silent
+                       "map_Ka amb.png\n"
+                       "Tf 1 1 1\n"             // white filter: no effect, silent
+                       "map_refl sky.png\n"
+                       "  Pr 0.5\n"
+                       "newmtl b\n"
+                       "map_refl sky.png\n"     // same statement again: no second warning
+                       "Tf 0.1 0.2 0.3\n"
+                       "map_Kd -mm 0 1 -t 1 1 c.png\n"
+                       "d -halo 0.7\n",
+                       d);
+    ASSERT_EQ(mats.size(), 2u);
+    EXPECT_EQ(mats[1].map_kd.file, "/tex/c.png");
+    EXPECT_EQ(mats[1].d, 0.7f);
+    EXPECT_EQ(d.to_string(),
+              "m.mtl:5:1: warning: unsupported MTL statement 'map_refl' (ignored)\n"
+              "m.mtl:6:3: warning: unsupported MTL statement 'Pr' (ignored)\n"
+              "m.mtl:9:1: warning: unsupported MTL statement 'Tf' (ignored)\n"
+              "m.mtl:10:8: warning: unsupported MTL 'map_Kd' option '-mm' (ignored)\n"
+              "m.mtl:10:16: warning: unsupported MTL 'map_Kd' option '-t' (ignored)\n"
+              "m.mtl:11:3: warning: unsupported MTL statement 'd -halo' (ignored)\n");
+    // Another file warns again.
+    Diagnostics d2;
+    mtl_ok("newmtl a\nmap_refl sky.png\n", d2);
+    EXPECT_EQ(d2.to_string(), "m.mtl:2:1: warning: unsupported MTL statement 'map_refl' (ignored)\n");
+}
+
+TEST(MtlErrors, MapStatements) {
+    Diagnostics d;
+    std::vector<ObjMaterial> mats;
+    EXPECT_FALSE(parse_mtl("newmtl a\nmap_d\nbump -bm\nnorm -bm x n.png\nmap_Ks -o 1e40 s.png\n", "m.mtl", "", mats, d));
+    EXPECT_EQ(d.to_string(), "m.mtl:2:1: error: 'map_d' needs a file name\n"
+                             "m.mtl:3:6: error: option '-bm' in 'bump' needs a number\n"
+                             "m.mtl:4:6: error: option '-bm' in 'norm' needs a number\n"
+                             "m.mtl:5:11: error: non-finite value '1e40' for option '-o' in 'map_Ks'\n");
+    EXPECT_TRUE(mats[0].normal.empty());
 }

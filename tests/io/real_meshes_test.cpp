@@ -164,7 +164,7 @@ TEST(RealMeshes, SponzaWithMaterialsAndTextures) {
     for (const auto& mat : r->materials) {
         if (mat.map_kd.empty()) continue;
         ++textured;
-        EXPECT_TRUE(std::filesystem::exists(mat.map_kd)) << mat.map_kd;
+        EXPECT_TRUE(std::filesystem::exists(mat.map_kd.file)) << mat.map_kd.file;
     }
     EXPECT_GT(textured, 10);
 }

@@ -3,6 +3,7 @@
 #include "scene/loaders/obj_loader.h"
 
 #include <algorithm>
+#include <cctype>
 #include <unordered_map>
 #include <unordered_set>
 #include "scene/loaders/read_file.h"
@@ -71,6 +72,98 @@ bool resolve_index(int64_t idx, size_t count, int32_t& out) {
 
 }  // namespace
 
+namespace {
+
+std::string lower(std::string_view s) {
+    std::string r(s);
+    for (char& c : r) c = char(std::tolower(static_cast<unsigned char>(c)));
+    return r;
+}
+
+bool is_number(std::string_view s) {
+    float v;
+    return detail::parse_float(s, v) == NumberStatus::Ok;
+}
+
+// Reads a map_ statement after its keyword: options, then the rest of the line as the file name.
+// -o/-s/-bm are applied; options with no visible effect on a filtered lookup are skipped quietly;
+// the others are warned about once per file (through warn).
+template <class Warn>
+void read_map(Tokenizer& tk, const Token& key, bool is_bump, const std::string& texture_dir, const Where& w,
+              uint32_t ln, ObjTexture& out, Diagnostics& diag, Warn&& warn) {
+    ObjTexture tex;
+    tex.loc = w.at(ln, key.column);
+    for (;;) {
+        Tokenizer probe = tk;
+        const Token t = probe.next();
+        if (t.empty() || t.text[0] != '-' || is_number(t.text)) break;
+        tk = probe;
+        const std::string opt(t.text);
+        // Up to max numeric arguments; a non-number ends them (it is the next option or the file).
+        auto numbers = [&](float* v, int max) {
+            int n = 0;
+            for (; n < max; ++n) {
+                Tokenizer p2 = tk;
+                const Token a = p2.next();
+                if (a.empty()) break;
+                const NumberStatus st = detail::parse_float(a.text, v[n]);
+                if (st == NumberStatus::NonFinite) {
+                    diag.error(w.at(ln, a.column), "non-finite value " + quoted(a.text) + " for option " + quoted(opt) +
+                                                       " in " + quoted(key.text));
+                    return -1;
+                }
+                if (st != NumberStatus::Ok) break;
+                tk = p2;
+            }
+            if (n == 0) diag.error(w.at(ln, t.column), "option " + quoted(opt) + " in " + quoted(key.text) + " needs a number");
+            return n == 0 ? -1 : n;
+        };
+        auto word = [&]() {
+            Tokenizer p2 = tk;
+            const Token a = p2.next();
+            if (a.empty()) return std::string();
+            tk = p2;
+            return lower(a.text);
+        };
+        float v[3];
+        if (opt == "-o" || opt == "-s") {
+            const int n = numbers(v, 3);
+            if (n < 0) return;
+            Vec2f& dst = opt == "-o" ? tex.offset : tex.scale;
+            dst.x = v[0];
+            if (n >= 2) dst.y = v[1];
+            else if (opt == "-s") dst.y = v[0];  // one number scales both axes
+        } else if (opt == "-bm") {
+            if (numbers(v, 1) < 0) return;
+            tex.bump_multiplier = v[0];  // read on every map, used by bump maps only
+        } else if (opt == "-boost" || opt == "-texres") {
+            if (numbers(v, 1) < 0) return;  // mip-map sharpening and resolution: nothing to do
+        } else if (opt == "-blendu" || opt == "-blendv") {
+            word();  // blending across the seam of a repeating texture: lookups wrap anyway
+        } else if (opt == "-clamp" || opt == "-cc") {
+            if (word() == "on") warn(t, quoted(key.text) + " option '" + opt + " on'");
+        } else if (opt == "-imfchan") {
+            // Bump maps read the luminance ('l') already; any other channel choice is not honoured.
+            if (const std::string c = word(); !(is_bump && c == "l")) warn(t, quoted(key.text) + " option " + quoted(opt));
+        } else if (opt == "-mm" || opt == "-t") {
+            if (numbers(v, opt == "-mm" ? 2 : 3) < 0) return;
+            warn(t, quoted(key.text) + " option " + quoted(opt));
+        } else {
+            warn(t, quoted(key.text) + " option " + quoted(opt));
+            while (is_number(Tokenizer(tk).next().text)) tk.next();
+        }
+    }
+    const Token f = tk.rest();
+    if (f.empty()) {
+        diag.error(w.at(ln, key.column), quoted(key.text) + " needs a file name");
+        return;
+    }
+    tex.file = join_path(texture_dir, std::string(f.text));
+    out = std::move(tex);
+}
+
+}  // namespace
+
 bool parse_mtl(std::string_view text, const std::string& name, const std::string& texture_dir,
                std::vector<ObjMaterial>& materials, Diagnostics& diag) {
     const Where w{name};
@@ -78,6 +171,12 @@ bool parse_mtl(std::string_view text, const std::string& name, const std::string
     detail::LineReader lines(text);
     std::string_view raw;
     ObjMaterial* cur = nullptr;
+    bool cur_has_d = false;  // 'd' wins over 'Tr' (some exporters write Tr with the meaning of d)
+    std::unordered_set<std::string> warned;  // once per file and statement (or option)
+    auto warn_unsupported = [&](const Token& at, uint32_t ln, const std::string& what) {
+        if (warned.insert(what).second)
+            diag.warning(w.at(ln, at.column), "unsupported MTL " + what + " (ignored)");
+    };
     while (lines.next(raw)) {
         const uint32_t ln = lines.line_number();
         Tokenizer tk(detail::strip_comment(raw));
@@ -95,6 +194,7 @@ bool parse_mtl(std::string_view text, const std::string& name, const std::string
             cur = &materials.back();
             cur->name = std::string(n.text);
             cur->loc = w.at(ln, key.column);
+            cur_has_d = false;
             continue;
         }
         if (!cur) {
@@ -107,46 +207,60 @@ bool parse_mtl(std::string_view text, const std::string& name, const std::string
             if (n == 1) c = Spectrum(v[0]);
             else if (n == 2) diag.error(w.at(ln, key.column), quoted(k) + " needs 1 or 3 numbers, found 2");
             else if (n == 3) c = Spectrum(v[0], v[1], v[2]);
+            return n == 1 || n == 3;
         };
         auto read_scalar = [&](float& x) {
             float v;
-            if (read_floats(tk, &v, 1, 1, k, w, ln, diag, false) == 1) x = v;
+            if (read_floats(tk, &v, 1, 1, k, w, ln, diag, false) != 1) return false;
+            x = v;
+            return true;
         };
-        if (k == "Kd") read_color(cur->kd);
-        else if (k == "Ks") read_color(cur->ks);
-        else if (k == "Ke") read_color(cur->ke);
-        else if (k == "Ns") read_scalar(cur->ns);
-        else if (k == "Ni") read_scalar(cur->ni);
-        else if (k == "illum") {
+        auto read_opacity = [&](bool is_tr) {
+            if (const Token halo = Tokenizer(tk).next(); !is_tr && halo.text == "-halo") {
+                // Opacity that varies with the viewing angle; the plain factor after it is used.
+                warn_unsupported(halo, ln, "statement 'd -halo'");
+                tk.next();
+            }
+            float v;
+            if (!read_scalar(v)) return;
+            if (v < 0 || v > 1) {
+                diag.warning(w.at(ln, key.column), quoted(k) + " " + std::to_string(v) + " outside [0, 1]; clamped");
+                v = std::clamp(v, 0.0f, 1.0f);
+            }
+            if (!is_tr) { cur->d = v; cur_has_d = true; }
+            else if (!cur_has_d) cur->d = 1 - v;
+        };
+        // Map and statement names are matched regardless of case (exporters write map_bump, map_Bump, map_kd).
+        const std::string lk = lower(k);
+        if (lk == "kd") read_color(cur->kd);
+        else if (lk == "ks") read_color(cur->ks);
+        else if (lk == "ke") read_color(cur->ke);
+        else if (lk == "ns") read_scalar(cur->ns);
+        else if (lk == "ni") read_scalar(cur->ni);
+        else if (lk == "d") read_opacity(false);
+        else if (lk == "tr") read_opacity(true);
+        else if (lk == "illum") {
             Token t = tk.next();
             int64_t v = 0;
             if (!detail::parse_int(t.text, v) || v < 0 || v > 10)
                 diag.error(w.at(ln, t.empty() ? key.column : t.column), "invalid illum model " + quoted(t.text) + " (expected 0..10)");
             else cur->illum = int(v);
-        } else if (k == "map_Kd") {
-            // Skip texture options ("-bm 1", "-s 1 1 1", ...); the rest of the line is the file name.
-            for (;;) {
-                Tokenizer probe = tk;
-                Token t = probe.next();
-                if (t.empty() || t.text[0] != '-') break;
-                tk = probe;
-                const std::string_view opt = t.text;
-                int max_args = (opt == "-o" || opt == "-s" || opt == "-t") ? 3 : (opt == "-mm") ? 2 : 1;
-                for (int i = 0; i < max_args; ++i) {
-                    Tokenizer p2 = tk;
-                    Token a = p2.next();
-                    float dummy;
-                    const bool numeric = detail::parse_float(a.text, dummy) == NumberStatus::Ok;
-                    const bool word_arg = opt == "-clamp" || opt == "-blendu" || opt == "-blendv" || opt == "-imfchan";
-                    if (a.empty() || (!numeric && !(word_arg && i == 0))) break;
-                    tk = p2;
-                }
-            }
-            Token f = tk.rest();
-            if (f.empty()) diag.error(w.at(ln, key.column), "'map_Kd' needs a file name");
-            else cur->map_kd = join_path(texture_dir, std::string(f.text));
+        } else if (lk == "map_kd" || lk == "map_ks" || lk == "map_ns" || lk == "map_d" || lk == "bump" ||
+                   lk == "map_bump" || lk == "norm") {
+            const bool is_bump = lk == "bump" || lk == "map_bump";
+            ObjTexture& dst = lk == "map_kd" ? cur->map_kd : lk == "map_ks" ? cur->map_ks : lk == "map_ns" ? cur->map_ns
+                            : lk == "map_d" ? cur->map_d : is_bump ? cur->bump : cur->normal;
+            read_map(tk, key, is_bump, texture_dir, w, ln, dst, diag,
+                     [&](const Token& at, const std::string& what) { warn_unsupported(at, ln, what); });
+        } else if (lk == "ka" || lk == "map_ka") {
+            // Ambient colour: a rasteriser's stand-in for indirect light, which a path tracer computes.
+        } else if (lk == "tf") {
+            // The transmission filter of glass; white (what most exporters write) changes nothing.
+            Spectrum tf(1.0f);
+            if (read_color(tf) && tf != Spectrum(1.0f)) warn_unsupported(key, ln, "statement " + quoted(k));
+        } else {
+            warn_unsupported(key, ln, "statement " + quoted(k));
         }
-        // Other statements (Ka, d, Tr, Tf, bump maps, ...) carry nothing this renderer reads.
     }
     return diag.error_count() == errors_before;
 }

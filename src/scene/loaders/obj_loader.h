@@ -1,5 +1,6 @@
 // Wavefront OBJ meshes and their MTL material libraries (the subset renderers use: v/vt/vn/f,
-// usemtl, mtllib; Kd/Ks/Ke/Ns/Ni/illum/map_Kd). Polygons are fan-triangulated.
+// usemtl, mtllib; Kd/Ks/Ke/Ns/Ni/d/Tr/illum and the maps map_Kd/map_Ks/map_Ns/map_d/bump/norm).
+// Polygons are fan-triangulated.
 #pragma once
 #include <optional>
 #include <string>
@@ -11,13 +12,28 @@
 
 namespace neumann {
 
+/// One map_ statement: the file and the options this renderer applies.
+struct ObjTexture {
+    std::string file;                // resolved against the OBJ file's folder; empty if none
+    Vec2f offset{0, 0}, scale{1, 1};  // -o and -s (u, v; the w component is ignored): uv * scale + offset
+    float bump_multiplier = 1;       // -bm (bump maps only)
+    SourceLoc loc;                   // the statement
+    bool empty() const { return file.empty(); }
+};
+
 struct ObjMaterial {
     std::string name;
     Spectrum kd{0.5f}, ks{0.f}, ke{0.f};
     float ns = 0, ni = 1.5f;
+    float d = 1;  // dissolve (opacity); from 'Tr' as 1 - Tr when the material has no 'd'
     int illum = 2;
-    std::string map_kd;  // resolved against the OBJ file's folder; empty if none
-    SourceLoc loc;       // the newmtl line
+    ObjTexture map_kd;    // diffuse colour (sRGB)
+    ObjTexture map_ks;    // specular colour (sRGB), multiplies Ks
+    ObjTexture map_ns;    // specular exponent (raw), multiplies Ns
+    ObjTexture map_d;     // opacity (raw): the alpha channel, or the luminance without one
+    ObjTexture bump;      // height map (raw luminance): 'bump' or 'map_Bump', scaled by -bm
+    ObjTexture normal;    // tangent-space normal map (raw): 'norm' or 'map_Kn'
+    SourceLoc loc;        // the newmtl line
 };
 
 /// mesh.material_names[i] names an entry of materials (looked up by name; a name used by
@@ -40,7 +56,8 @@ std::optional<ObjLoadResult> load_obj_from_string(std::string_view text, const s
                                                   Diagnostics& diag, const std::string& base_dir = "");
 
 /// Parses MTL text into materials; texture names are resolved against texture_dir.
-/// Returns false (after reporting) when the text has errors; materials parsed so far are kept.
+/// Statements and map options the renderer cannot honour are warned about once per file
+/// (ambient Ka/map_Ka, white Tf and no-op options are ignored silently). Returns false (after reporting) when the text has errors; materials parsed so far are kept.
 bool parse_mtl(std::string_view text, const std::string& name, const std::string& texture_dir,
                std::vector<ObjMaterial>& materials, Diagnostics& diag);
 
