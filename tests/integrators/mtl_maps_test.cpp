@@ -23,13 +23,19 @@ const char* floor_obj = "mtllib m.mtl\n"
                         "v -1 0 1\nv 1 0 1\nv 1 0 -1\nv -1 0 -1\n"
                         "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
                         "usemtl floor\nf 1/1 2/2 3/3 4/4\n";
+// The same floor with v mirrored (+v along +z): the bitangent must follow the uvs, not the winding.
+const char* mirrored_floor_obj = "mtllib m.mtl\n"
+                                 "v -1 0 1\nv 1 0 1\nv 1 0 -1\nv -1 0 -1\n"
+                                 "vt 0 1\nvt 1 1\nvt 1 0\nvt 0 0\n"
+                                 "usemtl floor\nf 1/1 2/2 3/3 4/4\n";
 
 constexpr float rho = 0.5f, E = 2.0f;
 const Vec3f light_travel{-0.3f, -1, -0.6f};  // the direction light travels; l = -normalize(this)
 
-std::unique_ptr<Scene> floor_scene(const test::ScratchDir& dir, const std::string& floor_mtl) {
+std::unique_ptr<Scene> floor_scene(const test::ScratchDir& dir, const std::string& floor_mtl,
+                                   const char* obj = floor_obj) {
     dir.write("m.mtl", "newmtl floor\nKd " + std::to_string(rho) + "\n" + floor_mtl);
-    dir.write("floor.obj", floor_obj);
+    dir.write("floor.obj", obj);
     Diagnostics d;
     // Seen from above with a narrow field of view, the floor fills the image (|x|, |z| < 0.71).
     auto scene = load_scene_from_string(R"({
@@ -87,6 +93,11 @@ TEST(MtlMaps, TiltedNormalMapScalesShadingByTheCosine) {
     expect_uniform(img, lambert_radiance(n_world), "normal-mapped floor");
     // Not what the untilted floor gives (the test has something to see).
     EXPECT_GT(std::abs(lambert_radiance(n_world) - lambert_radiance({0, 1, 0})), 0.02f);
+    // Mirrored v: b now runs along +z.
+    const Image mirrored = render_path(*floor_scene(dir, "norm tilt.pfm\n", mirrored_floor_obj));
+    const Vec3f n_mirrored{nt.x, nt.z, nt.y};
+    expect_uniform(mirrored, lambert_radiance(n_mirrored), "normal-mapped floor with mirrored uvs");
+    EXPECT_GT(std::abs(lambert_radiance(n_world) - lambert_radiance(n_mirrored)), 0.02f);
 }
 
 TEST(MtlMaps, BumpRampTiltsTheNormalAgainstTheSlope) {
@@ -128,7 +139,7 @@ TEST(MtlMaps, CutoutQuadShowsTheEmitterThroughItsHolesOnly) {
     ASSERT_TRUE(scene) << d.to_string();
     RenderOptions opt;
     opt.spp = 4;
-    opt.max_depth = 1;  // emission and direct light only: the leaf's back would light the emitter back
+    opt.max_depth = 1;  // emission and direct light: the leaf's lit back would add a bounce onto the emitter
     const Image img = make_integrator("path")->render(*scene, opt).image;
     int holes = 0, solid = 0;
     for (int y = 0; y < 16; ++y)
