@@ -1,5 +1,6 @@
 // Sphere light sampling: uniform cone from outside (1 - cos theta_max kept free of cancellation,
-// so small, far spheres are sampled accurately), area sampling from inside.
+// so small, far spheres are sampled accurately), area sampling from inside, where only a
+// two-sided sphere emits.
 #include "lights/sphere_light.h"
 #include "math/frame.h"
 #include "math/warps.h"
@@ -61,7 +62,7 @@ LightSample SphereLight::sample_Li(const Vec3f& ref_p, Vec2f u) const {
     s.distance = dist;
     s.p_light = p;
     s.n_light = n;
-    s.radiance = cos_light > 0 ? radiance : Spectrum{};
+    s.radiance = (cos_light > 0 || two_sided) ? radiance : Spectrum{};
     return s;
 }
 
@@ -77,20 +78,29 @@ float SphereLight::pdf_Li(const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_li
 }
 
 Spectrum SphereLight::L_emitted(const Vec3f& n_light, const Vec3f& w) const {
-    return dot(n_light, w) > 0 ? radiance : Spectrum{};
+    return (two_sided || dot(n_light, w) > 0) ? radiance : Spectrum{};
 }
 
 EmitSample SphereLight::sample_Le(Vec2f u_pos, Vec2f u_dir) const {
     EmitSample e;
     if (!(radius > 0)) return e;
     const Vec3f n = square_to_uniform_sphere(u_pos);
-    const Vec3f w = normalize(Frame(n).to_world(square_to_cosine_hemisphere(u_dir)));
-    const float cos_w = dot(w, n);
+    Vec3f side = n;
+    float side_prob = 1;
+    if (two_sided) {
+        // As for two-sided triangles: the first direction number picks the side, then is stretched
+        // back to [0, 1). The inner side's rays point into the sphere.
+        if (u_dir.x < 0.5f) { u_dir.x = std::min(u_dir.x * 2, one_minus_epsilon); }
+        else { u_dir.x = std::min((u_dir.x - 0.5f) * 2, one_minus_epsilon); side = -n; }
+        side_prob = 0.5f;
+    }
+    const Vec3f w = normalize(Frame(side).to_world(square_to_cosine_hemisphere(u_dir)));
+    const float cos_w = dot(w, side);
     e.ray = Ray{center + n * radius, w};
-    e.n_light = n;
+    e.n_light = side;
     e.Le = cos_w > 0 ? radiance : Spectrum{};
     e.pdf_pos_a = 1 / surface_area();
-    e.pdf_dir_w = cosine_hemisphere_pdf(cos_w);
+    e.pdf_dir_w = side_prob * cosine_hemisphere_pdf(cos_w);
     return e;
 }
 
@@ -100,7 +110,9 @@ void SphereLight::pdf_Le(const Ray& ray, const Vec3f& n_light, float& pdf_pos_a,
     // loses most of its bits in the subtraction); recompute only when none is given.
     const Vec3f n = length_squared(n_light) > 0 ? n_light : normalize(ray.o - center);
     pdf_pos_a = 1 / surface_area();
-    pdf_dir_w = cosine_hemisphere_pdf(dot(normalize(ray.d), n));
+    const float c = dot(normalize(ray.d), n);
+    // Two-sided: the side the ray leaves by, chosen with probability 1/2; n may point either way.
+    pdf_dir_w = two_sided ? 0.5f * cosine_hemisphere_pdf(std::abs(c)) : cosine_hemisphere_pdf(c);
 }
 
 }  // namespace neumann

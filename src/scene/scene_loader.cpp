@@ -691,7 +691,7 @@ class SceneBuilder {
                 }
                 Sphere sp{c, radius, mat.value_or(default_material_), -1};
                 if (emission.present) {
-                    scene_.lights.push_back(SphereLight{c, radius, emission.radiance, uint32_t(scene_.spheres.size())});
+                    scene_.lights.push_back(SphereLight{c, radius, emission.radiance, uint32_t(scene_.spheres.size()), emission.two_sided});
                     sp.light = int32_t(scene_.lights.size() - 1);
                 }
                 scene_.spheres.push_back(sp);

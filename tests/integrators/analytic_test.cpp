@@ -1,5 +1,5 @@
 // Analytic scenes with closed-form answers (TESTING.md section C): the white furnace, a closed
-// emitting box (depth-truncated Neumann series), a diffuse plane under a point light and under a
+// emitting box and a closed two-sided emitting sphere (depth-truncated Neumann series), a diffuse plane under a point light and under a
 // large rectangular emitter, and an emitter seen directly.
 #include "render_helpers.h"
 
@@ -98,6 +98,39 @@ TEST(ClosedBox, NeumannSeriesTruncatedAtMaxDepth) {
         expect_agrees(e, expected, 0.004, "closed box depth " + std::to_string(n));
         // The neighbouring depths differ by Le rho^(n+1) >= 0.1 * expected: a test at this SE tells them apart.
         EXPECT_GT(std::abs(e.mean - Le * (1 - std::pow(double(rho), n + 2)) / (1 - rho)), 6 * e.se) << "depth " << n;
+    }
+}
+
+TEST(ClosedSphere, TwoSidedWallGivesTheTruncatedNeumannSeries) {
+    // The closed box's series inside a two-sided emitting sphere: the camera sees the inner side,
+    // light sampling picks points on it by area, and BSDF-sampled rays find it from inside.
+    const float Le = 0.5f, rho = 0.6f;
+    auto scene = scene_from_json(closed_emitting_sphere_json(Le, rho));
+    ASSERT_TRUE(scene);
+    for (int n : {0, 1, 2, 5}) {
+        double expected = Le * (1 - std::pow(double(rho), n + 1)) / (1 - rho);
+        Estimate e = region_estimate(*scene, "path", 16, n, 16, [](int, int) { return true; });
+        expect_agrees(e, expected, 0.004, "closed sphere depth " + std::to_string(n));
+        EXPECT_GT(std::abs(e.mean - Le * (1 - std::pow(double(rho), n + 2)) / (1 - rho)), 6 * e.se) << "depth " << n;
+    }
+}
+
+TEST(ClosedSphere, OneSidedWallIsBlackFromInsideAndUnchangedOutside) {
+    // Outward-only emission: from inside nothing reaches the camera at any depth (the wall lights
+    // only the outside); from outside the sphere shows its radiance, two-sided or not.
+    auto inside = scene_from_json(closed_emitting_sphere_json(0.5f, 0.6f, false));
+    ASSERT_TRUE(inside);
+    for (int n : {0, 2}) {
+        const Image img = render(*inside, "path", 4, 1, n).image;
+        for (const Spectrum& v : img.pixels) EXPECT_TRUE(v.is_black()) << "depth " << n;
+    }
+    for (bool two_sided : {false, true}) {
+        auto outside = scene_from_json(R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 5, "resolution": [8, 8]},
+          "shapes": [{"type": "sphere", "radius": 1, "emission": [3, 2, 1], "two_sided": )" + std::string(two_sided ? "true" : "false") + "}]}");
+        ASSERT_TRUE(outside);
+        for (const Spectrum& v : render(*outside, "path", 4, 1, 0).image.pixels) {
+            EXPECT_FLOAT_EQ(v.r, 3); EXPECT_FLOAT_EQ(v.g, 2); EXPECT_FLOAT_EQ(v.b, 1);
+        }
     }
 }
 

@@ -92,6 +92,18 @@ inline std::string closed_emitting_box_json(float Le, float rho) {
       "shapes": [)" + quads + "]}";
 }
 
+/// A closed unit sphere whose wall emits Le and reflects rho (diffuse), seen by a camera at its
+/// centre: radiance Le * sum_{k=0..n} rho^k everywhere at max depth n when the wall emits on both
+/// sides, 0 when it emits outward only (two_sided = false).
+inline std::string closed_emitting_sphere_json(float Le, float rho, bool two_sided = true) {
+    return R"({
+      "camera": {"position": [0, 0, 0], "look_at": [0.6, -0.3, -1], "fov": 90, "resolution": [16, 16]},
+      "sampler": {"type": "independent"},
+      "materials": {"wall": {"type": "diffuse", "albedo": )" + std::to_string(rho) + R"(}},
+      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "wall", "emission": )" +
+           std::to_string(Le) + R"(, "two_sided": )" + (two_sided ? "true" : "false") + "}]}";
+}
+
 /// |mean - expected| <= 3 SE, and SE small enough (relative) that a real error cannot hide in noise.
 inline void expect_agrees(const Estimate& e, double expected, double max_relative_se, const std::string& what) {
     EXPECT_LE(std::abs(e.mean - expected), 3 * e.se + 1e-6 * std::abs(expected))

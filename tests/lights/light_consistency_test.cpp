@@ -38,6 +38,8 @@ std::vector<Case> cases() {
         {"sphere far", SphereLight{{3, -2, 10}, 0.5f, Spectrum(2), 0}, {0, 0, 0}},
         {"sphere very far (d = 2000 r)", SphereLight{{0, 0, 200}, 0.1f, Spectrum(2), 0}, {0, 0, 0}},
         {"sphere inside", SphereLight{{0, 0, 0}, 1, Spectrum(2), 0}, {0.3f, -0.2f, 0.5f}},
+        {"sphere two-sided, near", SphereLight{{0, 0, 0}, 1, Spectrum(2), 0, true}, {0.2f, 1.3f, 0.45f}},
+        {"sphere two-sided, inside", SphereLight{{1, -2, 0.5f}, 0.8f, Spectrum(2, 1, 3), 0, true}, {1.3f, -2.2f, 0.9f}},
         {"env constant", make_environment(Spectrum(0.7f), Image{}, {}), {0, 0, 0}},
         {"env bright spot, rotated", make_environment(Spectrum(1), bright_spot_image(), Transform::rotate(30, {1, 1, 0})), {0, 0, 0}},
         {"env gradient", make_environment(Spectrum(2, 1, 0.5f), gradient_image(), {}), {0, 0, 0}},

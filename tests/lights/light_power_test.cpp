@@ -92,15 +92,15 @@ TEST(LightPower, MatchesNumericalIntegralOfEmission) {
         const double numeric = area * per_area;
         EXPECT_NEAR(light_power(tri).luminance(), numeric, 0.01 * numeric) << "two-sided " << two_sided;
     }
-    {
-        const SphereLight s{{1, 2, 3}, 0.7f, Spectrum(2, 2, 2), 0};
+    for (bool two_sided : {false, true}) {
+        const SphereLight s{{1, 2, 3}, 0.7f, Spectrum(2, 2, 2), 0, two_sided};
         // Surface area by the midpoint rule in (theta, phi); emission per area at a tilted point.
         double area = 0;
         const int nt = 400;
         for (int i = 0; i < nt; ++i) area += std::sin((i + 0.5) * k_pi / nt) * (k_pi / nt) * 2 * k_pi * sqr(double(s.radius));
         const Vec3f n = normalize(Vec3f(0.3f, -0.8f, 0.5f));
         const double per_area = integrate_sphere([&](Vec3f w) { return double(s.L_emitted(n, w).luminance()) * std::abs(dot(w, n)); });
-        EXPECT_NEAR(light_power(s).luminance(), area * per_area, 0.01 * area * per_area);
+        EXPECT_NEAR(light_power(s).luminance(), area * per_area, 0.01 * area * per_area) << "two-sided " << two_sided;
     }
     // Point and spot: integral of the intensity over the sphere, read off sample_Li at distance 1.
     auto intensity_integral = [](const Light& l, const Vec3f& pos) {
@@ -138,6 +138,7 @@ TEST(LightPower, EqualsTheEmissionEstimator) {
         {"triangle", make_triangle_light({-0.5f, 1, -0.3f}, {0.6f, 1.2f, -0.4f}, {0.1f, 0.9f, 0.7f}, Spectrum(3), false, 0)},
         {"triangle two-sided", make_triangle_light({-0.5f, 1, -0.3f}, {0.6f, 1.2f, -0.4f}, {0.1f, 0.9f, 0.7f}, Spectrum(3), true, 0)},
         {"sphere", SphereLight{{1, 2, 3}, 0.7f, Spectrum(2), 0}},
+        {"sphere two-sided", SphereLight{{1, 2, 3}, 0.7f, Spectrum(2), 0, true}},
         {"point", PointLight{{1, 2, 3}, Spectrum(5)}},
         {"spot 45/20", make_spot({0, 3, 0}, {0.3f, -1, 0.2f}, 45, 20, Spectrum(10))},
         {"directional", DirectionalLight{normalize(Vec3f(1, -2, 0.5f)), Spectrum(2), {}, 1}},
@@ -213,6 +214,14 @@ TEST(LightIrradiance, DirectLightingEstimatorMatchesClosedForms) {
         const Light s = SphereLight{{0.2f, d, -0.1f}, 1, Spectrum(2), 0};
         expect_within_3se(irradiance_estimate(s, {0.2f, 0, -0.1f}, up, 40000, 44 + uint64_t(d)), k_pi * 2 / (d * d), 0,
                           "sphere light at d = " + std::to_string(d) + " r");
+    }
+    // Inside a two-sided sphere the radiance is L from every direction: pi L for any normal, from
+    // any point; a one-sided sphere sends nothing inward.
+    for (const Vec3f& n : {up, normalize(Vec3f(0.6f, 0.3f, -0.7f))}) {
+        const Light s = SphereLight{{0.2f, 1, -0.1f}, 1, Spectrum(2), 0, true};
+        expect_within_3se(irradiance_estimate(s, {0.5f, 0.6f, 0.3f}, n, 40000, 47), k_pi * 2, 0, "two-sided sphere from inside");
+        const Light one = SphereLight{{0.2f, 1, -0.1f}, 1, Spectrum(2), 0};
+        EXPECT_EQ(irradiance_estimate(one, {0.5f, 0.6f, 0.3f}, n, 1000, 48).mean(), 0.0);
     }
     // Environment: constant L gives pi L for any normal; images against a quadrature reference.
     const std::vector<Vec3f> normals = {up, normalize(Vec3f(0.6f, 0.3f, -0.7f))};

@@ -1,7 +1,8 @@
 // Chi-square tests of every light sampling routine against the density the light reports for it:
 // sample_Li directions against pdf_Li (triangles of several shapes incl. a grazing view, spheres near,
-// far and from inside, environment maps), sample_Le directions against pdf_Le (spot, point,
-// triangle). One Holm-Bonferroni family at alpha = 0.01, and negative controls the same code rejects.
+// far and from inside, one- and two-sided, environment maps), sample_Le directions against pdf_Le
+// (spot, point, triangle, sphere). One Holm-Bonferroni family at alpha = 0.01, and negative
+// controls the same code rejects.
 #include <gtest/gtest.h>
 #include <chrono>
 #include <cstdio>
@@ -89,12 +90,13 @@ Chi2Result chi2_env(const EnvironmentLight& env, uint64_t seed, DensityFn densit
         sphere_options(k * env.image.height, k * env.image.width, seed, 400'000));
 }
 
-// sample_Le directions, seen through a cap or in world coordinates, against pdf_Le.
-Chi2Result chi2_le(const Light& light, const std::optional<CapView>& view, const Chi2Options& opt) {
+// sample_Le directions, seen through a cap or in world coordinates, against pdf_Le. Curved lights
+// (fixed_origin) keep one origin, since their direction density depends on where the ray starts.
+Chi2Result chi2_le(const Light& light, const std::optional<CapView>& view, const Chi2Options& opt, bool fixed_origin = false) {
     return chi2_sphere(
         [&](Vec2f u, float u_lobe) -> std::optional<Vec3f> {
             // u_lobe spreads the position sample; the direction density must not depend on it.
-            const EmitSample e = sample_Le(light, Vec2f(u_lobe, 1 - u_lobe), u);
+            const EmitSample e = sample_Le(light, fixed_origin ? Vec2f(0.3f, 0.6f) : Vec2f(u_lobe, 1 - u_lobe), u);
             if (!(e.pdf_dir_w > 0)) return std::nullopt;
             return view ? view->to_view(e.ray.d) : std::optional<Vec3f>(e.ray.d);
         },
@@ -160,6 +162,8 @@ TEST(LightChi2, SamplersMatchTheirPdfs) {
     add_sphere("sphere, near (d = 1.4 r)", SphereLight{{0, 0, 0}, 1, Spectrum(1), 0}, {0.2f, 1.3f, 0.45f}, 111);
     add_sphere("sphere, far (d = 21 r)", SphereLight{{3, -2, 10}, 0.5f, Spectrum(1), 0}, {0, 0, 0}, 112);
     timed("sphere, from inside (area sampling)", [&] { return chi2_li_world(SphereLight{{0, 0, 0}, 1, Spectrum(1), 0}, {0.3f, -0.2f, 0.5f}, sphere_options(30, 60, 113)); });
+    add_sphere("sphere two-sided, near (d = 1.4 r)", SphereLight{{0, 0, 0}, 1, Spectrum(1), 0, true}, {0.2f, 1.3f, 0.45f}, 114);
+    timed("sphere two-sided, from inside", [&] { return chi2_li_world(SphereLight{{0, 0, 0}, 1, Spectrum(1), 0, true}, {0.3f, -0.2f, 0.5f}, sphere_options(30, 60, 115)); });
 
     // --- environment maps: importance sampling by luminance x sin(theta)
     timed("environment, bright spot, 2 x 2 cells per pixel", [&] { return chi2_env(spot_env(), 121, {}, 2); });
@@ -185,6 +189,11 @@ TEST(LightChi2, SamplersMatchTheirPdfs) {
     TriangleLight tri2 = tri;
     tri2.two_sided = true;
     timed("triangle sample_Le, two-sided", [&] { return chi2_le(tri2, std::nullopt, sphere_options(20, 40, 136)); });
+    const SphereLight ball{{1, -1, 2}, 0.6f, Spectrum(1), 0};
+    SphereLight ball2 = ball;
+    ball2.two_sided = true;
+    timed("sphere sample_Le, one-sided", [&] { return chi2_le(ball, std::nullopt, sphere_options(20, 40, 137), true); });
+    timed("sphere sample_Le, two-sided", [&] { return chi2_le(ball2, std::nullopt, sphere_options(20, 40, 138), true); });
 
     // --- light selection: power-proportional choice against the power shares computed here
     std::vector<Light> lights = {PointLight{{0, 1, 0}, Spectrum(3)}, spot_hard, tri, SphereLight{{0, 0, 0}, 0.2f, Spectrum(0), 0},
@@ -216,11 +225,11 @@ TEST(LightChi2, SamplersMatchTheirPdfs) {
     for (size_t i = 0; i < family.size(); ++i) EXPECT_EQ(family[i].failed_samples, 0) << family[i].summary;
 }
 
-// Negative controls, each judged at the strictest Holm level of a family of the size above (21):
+// Negative controls, each judged at the strictest Holm level of a family of the size above (25):
 // a triangle pdf that drops |cos theta_light| and an environment pdf that forgets sin(theta), both
 // renormalised so that only the shape is wrong.
 TEST(LightChi2, RejectsBrokenPdfs) {
-    const double strict = k_alpha / 21;
+    const double strict = k_alpha / 25;
 
     const Light tri = k_oblique;
     const CapView view = cap_of(k_oblique, k_oblique_ref);
