@@ -1,5 +1,5 @@
-// Environment light: equirectangular lookups, the (u, v) -> direction Jacobian 2 pi^2 sin(theta),
-// and emission from a disk that covers the scene's bounding sphere.
+// Environment light: bilinear equirectangular lookups, the (u, v) -> direction Jacobian
+// 2 pi^2 sin(theta), and emission from a disk that covers the scene's bounding sphere.
 #include "lights/environment_light.h"
 #include "lights/directional_light.h"
 #include "math/frame.h"
@@ -33,10 +33,22 @@ Spectrum EnvironmentLight::lookup(const Vec3f& d_local, float* pdf_w) const {
         const float pdf = sin_t > 0 ? distribution.pdf(uv) / (2 * pi * pi * sin_t) : 0.0f;
         *pdf_w = std::isfinite(pdf) ? pdf : 0.0f;
     }
-    // Same cell rule as Distribution2D (floor, clamped), so radiance and density name one pixel.
-    const int x = std::min(int(uv.x * float(image.width)), image.width - 1);
-    const int y = std::min(int(uv.y * float(image.height)), image.height - 1);
-    return scale * image.at(x, y);
+    return scale * bilinear(uv);
+}
+
+Spectrum EnvironmentLight::bilinear(Vec2f uv) const {
+    const int w = image.width, h = image.height;
+    if (!(uv.x >= 0 && uv.x <= 1 && uv.y >= 0 && uv.y <= 1)) return {};  // NaN directions
+    // Continuous pixel coordinates with pixel centres on the integers.
+    const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
+    const float xf = std::floor(x), yf = std::floor(y);
+    const float fx = x - xf, fy = y - yf;
+    int x0 = int(xf) % w;
+    if (x0 < 0) x0 += w;
+    const int x1 = x0 + 1 == w ? 0 : x0 + 1;  // wraps across the seam
+    const int y0 = std::clamp(int(yf), 0, h - 1), y1 = std::clamp(int(yf) + 1, 0, h - 1);  // clamps at the poles
+    return (1 - fy) * ((1 - fx) * image.at(x0, y0) + fx * image.at(x1, y0)) +
+           fy * ((1 - fx) * image.at(x0, y1) + fx * image.at(x1, y1));
 }
 
 Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir) const {
@@ -99,6 +111,17 @@ void EnvironmentLight::preprocess(const Bounds3f& scene_bounds) {
     detail::scene_sphere(scene_bounds, scene_center, scene_radius);
 }
 
+namespace {
+
+// Integral over [v0, v1] of the weight that goes linearly from w0 to w1, times sin(pi v).
+double linear_times_sin(double v0, double v1, double w0, double w1) {
+    const double p = double(pi), b = (w1 - w0) / (v1 - v0), a = w0 - b * v0;
+    auto F = [&](double v) { return -(a + b * v) * std::cos(p * v) / p + b * std::sin(p * v) / (p * p); };
+    return F(v1) - F(v0);
+}
+
+}  // namespace
+
 EnvironmentLight make_environment(const Spectrum& radiance_scale, Image image, const Transform& to_world) {
     EnvironmentLight env;
     env.scale = radiance_scale;
@@ -108,24 +131,43 @@ EnvironmentLight make_environment(const Spectrum& radiance_scale, Image image, c
         return env;
     }
     const int w = image.width, h = image.height;
-    std::vector<float> weights(size_t(w) * size_t(h));
-    Spectrum integral;
-    for (int y = 0; y < h; ++y) {
-        // Row y spans theta in [pi y / h, pi (y + 1) / h]: solid angle per pixel is
-        // (2 pi / w)(cos theta0 - cos theta1); its mean sin(theta) weights the row.
-        const double t0 = pi * double(y) / h, t1 = pi * double(y + 1) / h;
-        const double dcos = std::cos(t0) - std::cos(t1);
-        const float mean_sin = float(dcos / (t1 - t0));
-        const float pixel_sr = float(2 * double(pi) / w * dcos);
-        Spectrum row_sum;
+    std::vector<float> luminance(size_t(w) * size_t(h));
+    for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             Spectrum& px = image.at(x, y);
             for (int c = 0; c < 3; ++c)
                 if (!(std::isfinite(px[c]) && px[c] > 0)) px[c] = 0;
-            weights[size_t(y) * size_t(w) + size_t(x)] = (radiance_scale * px).luminance() * mean_sin;
-            row_sum += px;
+            luminance[size_t(y) * size_t(w) + size_t(x)] = (radiance_scale * px).luminance();
         }
-        integral += row_sum * pixel_sr;
+    auto lum = [&](int x, int y) {
+        x = (x + w) % w;  // wrap in u, clamp in v, as the lookup does
+        y = std::clamp(y, 0, h - 1);
+        return luminance[size_t(y) * size_t(w) + size_t(x)];
+    };
+    std::vector<float> weights(size_t(w) * size_t(h));
+    Spectrum integral;
+    for (int y = 0; y < h; ++y) {
+        // Row y spans theta in [pi y / h, pi (y + 1) / h]; its mean sin(theta) weights the row.
+        const double t0 = pi * double(y) / h, t1 = pi * double(y + 1) / h;
+        const float mean_sin = float((std::cos(t0) - std::cos(t1)) / (t1 - t0));
+        // The interpolated radiance's mean over a pixel: each axis gives the pixel 3/4 and its two
+        // neighbours 1/8 each (their hat functions reach half a pixel into it).
+        const float k[3] = {0.125f, 0.75f, 0.125f};
+        for (int x = 0; x < w; ++x) {
+            float mean = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) mean += k[dy + 1] * k[dx + 1] * lum(x + dx, y + dy);
+            weights[size_t(y) * size_t(w) + size_t(x)] = mean * mean_sin;
+        }
+        // Solid angle the row carries in the interpolation: (2 pi^2 / w) times the integral of its
+        // hat function in v times sin(pi v); the hat is flat from the first and last row centres
+        // to the poles, where the lookup clamps.
+        const double c = (y + 0.5) / h, below = (y - 0.5) / h, above = (y + 1.5) / h;
+        const double hat_sin = (y == 0 ? linear_times_sin(0, c, 1, 1) : linear_times_sin(below, c, 0, 1)) +
+                               (y == h - 1 ? linear_times_sin(c, 1, 1, 1) : linear_times_sin(c, above, 1, 0));
+        Spectrum row_sum;
+        for (int x = 0; x < w; ++x) row_sum += image.at(x, y);
+        integral += row_sum * float(2 * double(pi) * double(pi) / w * hat_sin);
     }
     env.integral_Le = integral * radiance_scale;
     env.distribution = Distribution2D(weights, w, h);

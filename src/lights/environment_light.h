@@ -4,9 +4,15 @@
 // Equirectangular convention. For a unit direction d pointing AWAY from the scene toward the sky,
 // expressed in the light's local frame (world = to_world * local, y up):
 //     u = 0.5 + atan2(d.x, -d.z) / (2 pi),    v = acos(d.y) / pi,
-// and the radiance is the pixel (floor(u W), floor(v H)), row 0 at the top: v = 0 is straight up
-// (+y), the image centre (u = 0.5) looks down -z, u grows toward +x. Lookups are nearest-neighbour
-// (piecewise constant), so the sampling density follows the radiance exactly. The density over
+// and pixel (x, y) covers [x / W, (x + 1) / W) x [y / H, (y + 1) / H), row 0 at the top: v = 0 is
+// straight up (+y), the image centre (u = 0.5) looks down -z, u grows toward +x. The radiance is
+// interpolated bilinearly between pixel centres, wrapping in u (across the seam at u = 0 = 1) and
+// clamped to the first and last rows toward the poles; at a pixel centre it is that pixel's value.
+//
+// Sampling is piecewise constant over the pixels with weights luminance x sin(theta), the
+// luminance being the mean of the interpolated radiance over the pixel (a 3 x 3 blur of the
+// image with weights 1/8, 3/4, 1/8 per axis). So every pixel the interpolation reaches into has a
+// positive density: a black pixel next to a bright one is sampled too. The density over
 // directions is pdf(u, v) / (2 pi^2 sin theta).
 #pragma once
 #include "film/image.h"
@@ -21,11 +27,11 @@ namespace neumann {
 struct EnvironmentLight {
     Spectrum scale{1.0f};        // multiplies the image (or is the radiance when the image is empty)
     Image image;                 // empty = constant radiance `scale`
-    Distribution2D distribution; // over (u, v), weights luminance(scale * pixel) * sin(theta)
+    Distribution2D distribution; // over (u, v), weights mean luminance(scale * radiance) * sin(theta)
     Transform to_world;          // local -> world; a rotation (densities assume a rigid map)
     Vec3f scene_center;          // set by preprocess()
     float scene_radius = 1;
-    Spectrum integral_Le;        // integral of the radiance over the sphere (set by make_environment)
+    Spectrum integral_Le;        // integral of the interpolated radiance over the sphere (set by make_environment)
 
     static constexpr bool is_delta = false;
     static constexpr bool is_infinite = true;
@@ -49,6 +55,9 @@ struct EnvironmentLight {
     /// Direction (local frame) to image coordinates and back, per the convention above.
     static Vec2f direction_to_uv(const Vec3f& d_local);
     static Vec3f uv_to_direction(Vec2f uv);
+
+    /// The image interpolated bilinearly at (u, v) in [0, 1]^2, per the convention above (without scale).
+    Spectrum bilinear(Vec2f uv) const;
 
   private:
     // Radiance toward the unit local direction d_local and, if asked, the solid-angle density of

@@ -158,6 +158,17 @@ TEST(LightConsistency, InfiniteLightsEmitFromADiskOutsideTheScene) {
     }
 }
 
+namespace {
+
+// The direction of image coordinates (u, v) by the documented convention, written out here
+// independently of the light: theta = pi v, phi = 2 pi (u - 0.5) from -z toward +x.
+Vec3f equirect_direction(double u, double v) {
+    const double theta = k_pi * v, phi = 2 * k_pi * (u - 0.5);
+    return normalize(Vec3f(float(std::sin(theta) * std::sin(phi)), float(std::cos(theta)), float(-std::sin(theta) * std::cos(phi))));
+}
+
+}  // namespace
+
 TEST(EnvironmentLight, EquirectangularConvention) {
     // Every pixel distinct: value = 1 + x + 10 y.
     Image img(8, 4);
@@ -165,23 +176,113 @@ TEST(EnvironmentLight, EquirectangularConvention) {
         for (int x = 0; x < 8; ++x) img.at(x, y) = Spectrum(float(1 + x + 10 * y));
     const Light env = make_environment(Spectrum(1), img, {});
     auto value = [&](Vec3f d) { return Le_infinite(env, normalize(d)).r; };
-    // Straight up is row 0, straight down the last row.
+    // At a pixel's centre the interpolation returns the pixel itself.
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x)
+            EXPECT_NEAR(value(equirect_direction((x + 0.5) / 8, (y + 0.5) / 4)), 1 + x + 10 * y, 2e-3) << x << ", " << y;
+    // Straight up is row 0, straight down the last row (clamped: only u interpolates there).
     EXPECT_EQ(int(value({0.01f, 1, -0.02f})) / 10, 0);
     EXPECT_EQ(int(value({0.01f, -1, -0.02f})) / 10, 3);
-    // Just above the horizon is row 1 (v slightly below 0.5), just below it row 2.
-    // The image centre u = 0.5 looks down -z; u grows toward +x (u = 0.75) and -x is u = 0.25.
-    EXPECT_EQ(value({0.01f, 0.05f, -1}), 1 + 4 + 10);
-    EXPECT_EQ(value({1, 0.05f, 0.01f}), 1 + 6 + 10);
-    EXPECT_EQ(value({-1, -0.05f, -0.01f}), 1 + 2 + 20);
-    EXPECT_EQ(value({0.01f, -0.05f, 1}), 1 + 7 + 20);   // +z is the right edge (u -> 1)
-    EXPECT_EQ(value({-0.01f, -0.05f, 1}), 1 + 0 + 20);  // and wraps to the left edge
+    // The horizon (v = 0.5) is the edge between rows 1 and 2. The image centre u = 0.5 looks down
+    // -z, between columns 3 and 4; u grows toward +x (u = 0.75, between columns 5 and 6), -x is
+    // u = 0.25, and +z is the seam, between the last column and the first. Each value is the mean
+    // of the four pixels around the point, worked out by hand.
+    EXPECT_NEAR(value({0, 0, -1}), (14 + 15 + 24 + 25) / 4.0, 1e-4);
+    EXPECT_NEAR(value({1, 0, 0}), (16 + 17 + 26 + 27) / 4.0, 1e-4);
+    EXPECT_NEAR(value({-1, 0, 0}), (12 + 13 + 22 + 23) / 4.0, 1e-4);
+    EXPECT_NEAR(value({0, 0, 1}), (18 + 11 + 28 + 21) / 4.0, 1e-4);
     // to_world rotates the map: +90 degrees about y takes local +x to world -z.
     const Light rotated = make_environment(Spectrum(1), img, Transform::rotate(90, {0, 1, 0}));
-    EXPECT_EQ(Le_infinite(rotated, normalize(Vec3f(0.01f, 0.05f, -1))).r, 1 + 6 + 10);
+    EXPECT_NEAR(Le_infinite(rotated, Vec3f(0, 0, -1)).r, (16 + 17 + 26 + 27) / 4.0, 1e-4);
     // The scale multiplies the image.
     const Light scaled = make_environment(Spectrum(2, 3, 4), img, {});
-    const Spectrum s = Le_infinite(scaled, normalize(Vec3f(0.01f, 0.05f, -1)));
-    EXPECT_EQ(s, Spectrum(30, 45, 60));
+    const Spectrum s = Le_infinite(scaled, equirect_direction(4.5 / 8, 1.5 / 4));
+    EXPECT_NEAR(s.r, 30, 1e-2);
+    EXPECT_NEAR(s.g, 45, 1e-2);
+    EXPECT_NEAR(s.b, 60, 1e-2);
+}
+
+TEST(EnvironmentLight, InterpolatesBilinearlyBetweenPixelCentres) {
+    // A 4 x 3 map, each value typed in; the expected values are the bilinear formula worked out
+    // for each point with the four pixels named explicitly.
+    const float px[3][4] = {{1, 2, 4, 8}, {3, 0, 5, 7}, {6, 9, 2, 1}};
+    Image img(4, 3);
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 4; ++x) img.at(x, y) = Spectrum(px[y][x], 2 * px[y][x], 0.5f * px[y][x]);
+    const Light env = make_environment(Spectrum(1), img, {});
+    struct Point { double u, v, expected; };
+    // x = 4u - 0.5 and y = 3v - 0.5 in pixel units; weights (1 - fx, fx) x (1 - fy, fy).
+    const Point checked[] = {
+        {0.3, 0.4, 0.3 * 0.3 * 1 + 0.7 * 0.3 * 2 + 0.3 * 0.7 * 3 + 0.7 * 0.7 * 0},  // (0,0) (1,0) (0,1) (1,1)
+        {0.55, 0.75, 0.3 * 0.25 * 0 + 0.7 * 0.25 * 5 + 0.3 * 0.75 * 9 + 0.7 * 0.75 * 2},  // (1,1) (2,1) (1,2) (2,2)
+        {0.05, 0.5, 0.3 * 7 + 0.7 * 3},   // x = -0.3: (3,1) weight 0.3, (0,1) weight 0.7 (across the seam)
+        {0.95, 0.5, 0.7 * 7 + 0.3 * 3},   // x = 3.3: (3,1) weight 0.7, (0,1) weight 0.3
+        {0.6, 0.05, 0.1 * 2 + 0.9 * 4},   // y = -0.35 clamps to row 0; x = 1.9: (1,0) 0.1, (2,0) 0.9
+        {0.6, 0.97, 0.1 * 9 + 0.9 * 2},   // y = 2.41 clamps to row 2: (1,2) 0.1, (2,2) 0.9
+    };
+    for (const Point& p : checked) {
+        const Spectrum L = Le_infinite(env, equirect_direction(p.u, p.v));
+        EXPECT_NEAR(L.r, p.expected, 2e-4 * (1 + p.expected)) << "u " << p.u << " v " << p.v;
+        EXPECT_NEAR(L.g, 2 * p.expected, 4e-4 * (1 + p.expected)) << "u " << p.u << " v " << p.v;
+        EXPECT_NEAR(L.b, 0.5 * p.expected, 1e-4 * (1 + p.expected)) << "u " << p.u << " v " << p.v;
+    }
+}
+
+TEST(EnvironmentLight, RadianceIsContinuousAcrossPixelEdgesAndTheSeam) {
+    // Neighbouring pixels differ by up to 7; nearest-pixel lookups would jump by that much.
+    Image img(8, 4);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x) img.at(x, y) = Spectrum(float((3 * x + 5 * y) % 8));
+    const Light env = make_environment(Spectrum(1), img, Transform::rotate(40, {0.3f, 1, -0.2f}));
+    const EnvironmentLight& e = std::get<EnvironmentLight>(env);
+    const double h = 1e-4;  // each side of the edge, in u or v
+    // The slope of the interpolation is at most 7 per pixel, i.e. 7 W per unit of u: across 2h
+    // the change is at most 7 W 2h (0.0112 here), plus float rounding of the direction.
+    const double bound = 7 * 8 * 2 * h * 1.05 + 1e-3;
+    for (int yc = 0; yc < 4; ++yc)
+        for (int xe = 0; xe <= 8; ++xe) {  // vertical pixel edges, xe = 0 and 8 being the seam
+            const double v = (yc + 0.3) / 4, u = double(xe) / 8;
+            const Vec3f a = e.to_world.vector(equirect_direction(u == 0 ? 1 - h : u - h, v));
+            const Vec3f b = e.to_world.vector(equirect_direction(u == 1 ? h : u + h, v));
+            EXPECT_LE(std::abs(Le_infinite(env, a).r - Le_infinite(env, b).r), bound) << "edge u = " << u << ", v = " << v;
+        }
+    for (int ye = 1; ye < 4; ++ye)  // horizontal pixel edges
+        for (int xc = 0; xc < 8; ++xc) {
+            const double u = (xc + 0.6) / 8, v = double(ye) / 4;
+            const Vec3f a = e.to_world.vector(equirect_direction(u, v - h)), b = e.to_world.vector(equirect_direction(u, v + h));
+            EXPECT_LE(std::abs(Le_infinite(env, a).r - Le_infinite(env, b).r), 7 * 4 * 2 * h * 1.05 + 1e-3) << "edge v = " << v;
+        }
+}
+
+TEST(EnvironmentLight, BlackPixelNextToABrightOneIsLitAndSampled) {
+    // One bright pixel (3, 1) on black: the neighbouring pixels receive radiance from it on their
+    // sides facing it, so the sampling density must be positive there as well.
+    Image img(8, 4);
+    img.at(3, 1) = Spectrum(10);
+    const Light env = make_environment(Spectrum(1), img, {});
+    struct Probe { double u, v; };
+    const Probe probes[] = {
+        {4.25 / 8, 1.5 / 4},   // pixel (4, 1), left half: x = 3.75
+        {2.75 / 8, 1.5 / 4},   // pixel (2, 1), right half
+        {3.5 / 8, 2.25 / 4},   // pixel (3, 2), top half
+        {4.2 / 8, 0.8 / 4},    // pixel (4, 0), diagonal neighbour
+    };
+    for (const Probe& p : probes) {
+        const Vec3f w = equirect_direction(p.u, p.v);
+        EXPECT_GT(Le_infinite(env, w).r, 0.0f) << "u " << p.u << " v " << p.v;
+        EXPECT_GT(pdf_Li(env, Vec3f(0), w, {}, {}), 0.0f) << "u " << p.u << " v " << p.v;
+    }
+    // Two pixels away nothing arrives (and nothing needs to be sampled).
+    EXPECT_EQ(Le_infinite(env, equirect_direction(5.5 / 8, 1.5 / 4)).r, 0.0f);
+    // Every sample of the map lands where the density is positive and agrees with pdf_Li; a
+    // direction with radiance is never one the sampler cannot produce (checked over a fine grid).
+    for (int j = 0; j < 64; ++j)
+        for (int i = 0; i < 128; ++i) {
+            const Vec3f w = equirect_direction((i + 0.5) / 128, (j + 0.5) / 64);
+            if (Le_infinite(env, w).r > 0) {
+                EXPECT_GT(pdf_Li(env, Vec3f(0), w, {}, {}), 0.0f) << i << ", " << j;
+            }
+        }
 }
 
 TEST(LightRobustness, DegenerateInputGivesZeroNotNaN) {

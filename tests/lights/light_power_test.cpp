@@ -1,7 +1,8 @@
 // Power and irradiance of every light type against independent numbers: light_power against a
-// numerical integral of the emitted radiance (within 1%), the emission estimator
-// E[Le |cos| / (pdf_pos pdf_dir)] of sample_Le against light_power, and the direct-lighting
-// estimator E[L cos / pdf] of sample_Li against closed-form irradiance (within 3 standard errors).
+// numerical integral of the emitted radiance (within 1%; environment maps within 0.01%), the
+// emission estimator E[Le |cos| / (pdf_pos pdf_dir)] of sample_Le against light_power, and the
+// direct-lighting estimator E[L cos / pdf] of sample_Li against closed-form irradiance (within 3
+// standard errors).
 #include <gtest/gtest.h>
 #include <cstdio>
 #include "light_test_util.h"
@@ -126,7 +127,10 @@ TEST(LightPower, MatchesNumericalIntegralOfEmission) {
     for (Light& env : envs) {
         preprocess_light(env, scene_bounds());
         const double numeric = integrate_env(env, {}, 512).le * k_pi * r * r;
-        EXPECT_NEAR(light_power(env).luminance(), numeric, 0.01 * numeric);
+        // The quadrature is good to about 5e-5 here; the integral of the interpolated map differs
+        // from the sum over pixels (piecewise-constant radiance) by 2e-4 to 4e-4 on these maps, so
+        // 1e-4 tells whether power() integrates what Le_infinite returns.
+        EXPECT_NEAR(light_power(env).luminance(), numeric, 1e-4 * numeric);
         std::printf("  environment power %.6g, numerical %.6g (%+.3f%%)\n", light_power(env).luminance(), numeric,
                     100 * (light_power(env).luminance() / numeric - 1));
     }
