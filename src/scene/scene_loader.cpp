@@ -613,7 +613,7 @@ class SceneBuilder {
         return ref;
     }
 
-    Material material_from_mtl(const ObjMaterial& m, const Value& at, const std::string& path) {
+    Material material_from_mtl(const ObjMaterial& m, const Value& at, const std::string& path, float bump_scale = 1) {
         Material out;
         out.name = m.name;
         out.albedo_texture = mtl_texture(m.map_kd, TexelData::Colour, m, "using its Kd colour", at, path);
@@ -624,7 +624,7 @@ class SceneBuilder {
         out.alpha_texture = mtl_texture(m.map_d, TexelData::Coverage, m, "the surface stays opaque", at, path);
         out.normal_texture = mtl_texture(m.normal, TexelData::Raw, m, "its normal map is ignored", at, path);
         out.bump_texture = mtl_texture(m.bump, TexelData::Raw, m, "its bump map is ignored", at, path);
-        out.bump_scale = m.bump.bump_multiplier;
+        out.bump_scale = m.bump.bump_multiplier * bump_scale;
         if (m.illum == 5) { out.bsdf = Mirror{.reflectance = m.ks.is_black() ? Spectrum(1.0f) : m.ks}; return out; }
         if (glass) { out.bsdf = Dielectric{.eta = m.ni > 0 ? m.ni : 1.5f}; return out; }
         if ((!m.ks.is_black() || !m.map_ks.empty()) && m.ns > 0) {
@@ -645,6 +645,9 @@ class SceneBuilder {
     void read_mesh(const Value& s, const std::string& path, const Transform& xf, std::optional<uint32_t> mat, const Emission& emission) {
         // Every key is read before the first early return, so a missing file is the only message.
         const bool smooth = r_.get_bool(s, "smooth_normals", path, false);
+        // MTL bump maps give heights in scene units times -bm; assets made for real-time use often
+        // expect far smaller heights, so a mesh can scale them (0 turns bump mapping off).
+        const float bump_scale = r_.get_float(s, "bump_scale", path, 1, 0, 1e6f);
         auto file = r_.get_string(s, "file", path, true);
         if (!file) return;
         std::string resolved = r_.resolve(*file);
@@ -675,7 +678,7 @@ class SceneBuilder {
                 const std::string& name = obj->mesh.material_names[i];
                 for (const ObjMaterial& m : obj->materials) {
                     if (m.name != name) continue;
-                    Material mat = material_from_mtl(m, at, fpath);
+                    Material mat = material_from_mtl(m, at, fpath, bump_scale);
                     mat.name = name;
                     scene_.materials.push_back(std::move(mat));
                     slot_material[i] = uint32_t(scene_.materials.size() - 1);
@@ -745,7 +748,7 @@ class SceneBuilder {
             std::vector<std::string> keys = {"type", "material", "emission", "two_sided", "transform"};
             if (*type == "mesh") {
                 read_mesh(s, p, xf, mat, emission);
-                keys.insert(keys.end(), {"file", "smooth_normals"});
+                keys.insert(keys.end(), {"file", "smooth_normals", "bump_scale"});
             } else if (*type == "sphere") {
                 Vec3f c = r_.get_vec3(s, "center", p, false).value_or(Vec3f(0.0f));
                 float radius = r_.get_float(s, "radius", p, 1, 0, infinity, true);

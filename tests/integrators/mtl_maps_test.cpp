@@ -33,14 +33,14 @@ constexpr float rho = 0.5f, E = 2.0f;
 const Vec3f light_travel{-0.3f, -1, -0.6f};  // the direction light travels; l = -normalize(this)
 
 std::unique_ptr<Scene> floor_scene(const test::ScratchDir& dir, const std::string& floor_mtl,
-                                   const char* obj = floor_obj) {
+                                   const char* obj = floor_obj, const std::string& mesh_keys = "") {
     dir.write("m.mtl", "newmtl floor\nKd " + std::to_string(rho) + "\n" + floor_mtl);
     dir.write("floor.obj", obj);
     Diagnostics d;
     // Seen from above with a narrow field of view, the floor fills the image (|x|, |z| < 0.71).
     auto scene = load_scene_from_string(R"({
       "camera": {"position": [0, 4, 0], "look_at": [0, 0, 0], "up": [0, 0, -1], "fov": 20, "resolution": [8, 8]},
-      "shapes": [{"type": "mesh", "file": "floor.obj"}],
+      "shapes": [{"type": "mesh", "file": "floor.obj")" + mesh_keys + R"(}],
       "lights": [{"type": "directional", "direction": [-0.3, -1, -0.6], "irradiance": 2}]
     })", "floor.json", dir.str(), d);
     EXPECT_TRUE(scene) << d.to_string();
@@ -113,6 +113,11 @@ TEST(MtlMaps, BumpRampTiltsTheNormalAgainstTheSlope) {
     const float k = bm / 2;
     expect_uniform(img, lambert_radiance({-k, 1, 0}), "bump-mapped floor");
     EXPECT_GT(std::abs(lambert_radiance({-k, 1, 0}) - lambert_radiance({k, 1, 0})), 0.02f);
+    // The mesh's bump_scale multiplies -bm; 0 turns the bump map off.
+    const Image scaled = render_path(*floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n", floor_obj, R"(, "bump_scale": 0.5)"));
+    expect_uniform(scaled, lambert_radiance({-k / 2, 1, 0}), "bump-mapped floor at half the scale");
+    const Image off = render_path(*floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n", floor_obj, R"(, "bump_scale": 0)"));
+    expect_uniform(off, lambert_radiance({0, 1, 0}), "bump map scaled to 0");
 }
 
 TEST(MtlMaps, CutoutQuadShowsTheEmitterThroughItsHolesOnly) {
