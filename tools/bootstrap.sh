@@ -3,7 +3,9 @@
 # renders the bundled default scene (`render`) or runs every test (`test`).
 #   tools/bootstrap.sh render   -> out/cornell-box.png
 #   tools/bootstrap.sh test     -> the whole ctest suite, then again built with ASan + UBSan
-#                                  (NEU_SANITIZERS=0 skips that second pass)
+#                                  (NEU_SANITIZERS=0 skips that second pass); where
+#                                  ../shared/scenes exists, NEU_REQUIRE_SCENES=1 turns a
+#                                  test skipped for missing shared data into a failure
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -32,7 +34,11 @@ case "$mode" in
     echo "== the image is at $(pwd)/out/cornell-box.png"
     ;;
   test)
-    echo "== running the test suite"
+    # Where the shared test data are installed, a test that needs them must not skip.
+    if [ -d "${NEU_SCENES_DIR:-../shared/scenes}" ]; then
+      export NEU_REQUIRE_SCENES="${NEU_REQUIRE_SCENES:-1}"
+    fi
+    echo "== running the test suite (shared test data required: ${NEU_REQUIRE_SCENES:-0})"
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
       san_dir="${NEU_SANITIZE_BUILD_DIR:-build-asan}"

@@ -157,8 +157,9 @@ TEST_P(AccelAgreement, EmptyAndSingleTriangle) {
 
 TEST_P(AccelAgreement, RealMesh) {
     const std::string path = scenes_dir() + "/teapot/teapot.obj";
+    NEU_REQUIRE_SHARED_FILE(path);
     Mesh m;
-    if (!read_obj(path, m)) GTEST_SKIP() << "no shared scenes at " << path << " (set NEU_SCENES_DIR)";
+    ASSERT_TRUE(read_obj(path, m)) << path << " is there but does not parse";
     expect_agrees(m, random_rays(m, 1500, 17), "random rays", false);
     expect_agrees(m, vertex_and_edge_rays(m, 1000, 18), "vertex/edge rays");
 }

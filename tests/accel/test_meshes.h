@@ -12,6 +12,7 @@
 #include "accel/accel.h"
 #include "geometry/uv_sphere.h"
 #include "math/rng.h"
+#include "shared_data.h"
 
 namespace neumann::test {
 
@@ -140,10 +141,7 @@ inline bool read_obj(const std::string& path, Mesh& m) {
     return !m.indices.empty();
 }
 
-inline std::string scenes_dir() {
-    if (const char* d = std::getenv("NEU_SCENES_DIR")) return d;
-    return std::string(NEU_SOURCE_DIR) + "/../shared/scenes";
-}
+inline std::string scenes_dir() { return shared_scenes_dir(); }
 
 /// Rays for agreement tests: half from random points of the enlarged box in random directions,
 /// half aimed from outside at random points on random triangles (mostly hits).

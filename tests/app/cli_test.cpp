@@ -15,6 +15,7 @@
 
 #include "core/diagnostics.h"
 #include "film/io/image_io.h"
+#include "shared_data.h"
 
 namespace fs = std::filesystem;
 
@@ -148,9 +149,8 @@ TEST(Cli, CtrlCBeforeAnyPassFinishedStopsAtOnceAndKeepsTheExistingFile) {
 }
 
 TEST(Cli, CtrlCWhileLoadingKeepsTheExistingFile) {
-    const char* env = std::getenv("NEU_SCENES_DIR");
-    const fs::path dragon = fs::path(env ? env : std::string(NEU_SOURCE_DIR) + "/../shared/scenes") / "dragon";
-    if (!fs::exists(dragon)) GTEST_SKIP() << "no " << dragon << " (set NEU_SCENES_DIR): the dragon is what loads slowly";
+    // The dragon is what loads slowly; dragon.json finds it through ../shared/scenes.
+    NEU_REQUIRE_SHARED_FILE(std::string(NEU_SOURCE_DIR) + "/../shared/scenes/dragon/dragon_vrip.ply");
     fs::path out = scratch("dragon.png");
     std::ofstream(out) << "precious";
     // The dragon takes seconds to load and build; Ctrl-C after half a second lands in that.

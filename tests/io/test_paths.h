@@ -6,14 +6,12 @@
 #include <fstream>
 #include <string>
 #include <unistd.h>
+#include "shared_data.h"
 
 namespace neumann::test {
 
 /// NEU_SCENES_DIR, or <source dir>/../shared/scenes.
-inline std::string scenes_dir() {
-    if (const char* e = std::getenv("NEU_SCENES_DIR"); e && *e) return e;
-    return std::string(NEU_SOURCE_DIR) + "/../shared/scenes";
-}
+inline std::string scenes_dir() { return shared_scenes_dir(); }
 
 /// A fresh folder for one test's files, removed by the destructor.
 class ScratchDir {
@@ -39,9 +37,5 @@ class ScratchDir {
 
 }  // namespace neumann::test
 
-/// Skips the current test (with the path in the message) when a shared scene file is absent.
-#define NEU_REQUIRE_FILE(path)                                                                     \
-    do {                                                                                           \
-        if (!std::filesystem::exists(path))                                                        \
-            GTEST_SKIP() << "scene data not found at " << (path) << " (set NEU_SCENES_DIR)";      \
-    } while (0)
+/// Skips the current test when a shared scene file is absent (fails it under NEU_REQUIRE_SCENES=1).
+#define NEU_REQUIRE_FILE(path) NEU_REQUIRE_SHARED_FILE(path)

@@ -2,8 +2,13 @@
 // numerical integral of the emitted radiance (within 1%), the emission estimator
 // E[Le |cos| / (pdf_pos pdf_dir)] of sample_Le against light_power, and the direct-lighting
 // estimator E[L cos / pdf] of sample_Li against closed-form irradiance (within 3 standard errors).
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include "light_test_util.h"
 #include "lights/light_sampler.h"
 #include "stat/chi2.h"
@@ -230,4 +235,24 @@ TEST(LightIrradiance, DirectLightingEstimatorMatchesClosedForms) {
             expect_within_3se(irradiance_estimate(env, Vec3f(0), normals[k], 40000, 46 + k), ref.le_cos[k], 1e-3,
                               "environment " + name + ", normal " + std::to_string(k), 0.025);
     }
+}
+
+// The real-image cases must not vanish quietly: a file that is there but broken fails, and under
+// NEU_REQUIRE_SCENES=1 (CI, which has the shared data) so does a missing one.
+TEST(SharedData, BrokenEnvironmentMapIsAFailureNotASkip) {
+    static const std::string path = std::filesystem::temp_directory_path().string() + "/neu_broken_" + std::to_string(::getpid()) + ".hdr";
+    std::ofstream(path, std::ios::binary) << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 32 +X 64\n\x02\x02";  // cut off
+    EXPECT_NONFATAL_FAILURE(EXPECT_FALSE(env_map_64x32(path)), "does not read as an RGBE map");
+    std::filesystem::remove(path);
+}
+
+TEST(SharedData, MissingFileFailsOnlyWhenRequired) {
+    const char* before = std::getenv("NEU_REQUIRE_SCENES");
+    const std::string saved = before ? before : "";
+    ::unsetenv("NEU_REQUIRE_SCENES");
+    EXPECT_FALSE(shared_file_present("/nonexistent/neu/studio.hdr"));  // no failure: a skip
+    ::setenv("NEU_REQUIRE_SCENES", "1", 1);
+    EXPECT_NONFATAL_FAILURE(EXPECT_FALSE(shared_file_present("/nonexistent/neu/studio.hdr")), "shared test data missing");
+    EXPECT_NONFATAL_FAILURE(EXPECT_FALSE(env_map_64x32("/nonexistent/neu/studio.hdr")), "shared test data missing");
+    if (before) ::setenv("NEU_REQUIRE_SCENES", saved.c_str(), 1); else ::unsetenv("NEU_REQUIRE_SCENES");
 }

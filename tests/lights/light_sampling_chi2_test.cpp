@@ -165,11 +165,8 @@ TEST(LightChi2, SamplersMatchTheirPdfs) {
     timed("environment, bright spot, 2 x 2 cells per pixel", [&] { return chi2_env(spot_env(), 121, {}, 2); });
     timed("environment, bright spot, rotated", [&] { return chi2_env(spot_env(Transform::rotate(30, {1, 1, 0})), 122); });
     timed("environment, gradient with black band", [&] { return chi2_env(make_environment(Spectrum(2, 1, 0.5f), gradient_image(), {}), 123); });
-    if (std::optional<Image> studio = studio_image()) {
+    if (std::optional<Image> studio = studio_image())  // absent: a note (a failure under NEU_REQUIRE_SCENES=1)
         timed("environment, studio_small_03 (64 x 32)", [&] { return chi2_env(make_environment(Spectrum(1), *studio, {}), 124); });
-    } else {
-        std::printf("note: studio_small_03_1k.hdr not found; the real-image case is skipped\n");
-    }
     timed("environment, constant", [&] { return chi2_li_world(make_environment(Spectrum(1), Image{}, {}), {1, 2, 3}, sphere_options(20, 40, 125)); });
 
     // --- emission directions: sample_Le against pdf_Le

@@ -1,11 +1,12 @@
 // Environment images for the light tests: a synthetic bright spot (with a hot pixel next to the
 // pole), a coloured gradient with a black band, and the real studio HDRI box-filtered to 64 x 32.
 #pragma once
-#include <filesystem>
+#include <cstdio>
 #include <optional>
 #include <string>
 #include "film/image.h"
 #include "rgbe_reader.h"
+#include "shared_data.h"
 
 namespace neumann::test {
 
@@ -31,20 +32,23 @@ inline Image gradient_image() {
     return img;
 }
 
-/// The studio HDRI downsampled 16x (to 64 x 32), or nothing when the file is not available.
-inline std::optional<Image> studio_image() {
-    const std::string name = "scenes/hdri/studio_small_03_1k.hdr";
-    std::vector<std::string> candidates;
-    if (const char* dir = std::getenv("NEU_SHARED_DIR")) candidates.push_back(std::string(dir) + "/" + name);
-    candidates.push_back(std::string(NEU_SOURCE_DIR) + "/shared/" + name);
-    candidates.push_back(std::string(NEU_SOURCE_DIR) + "/../shared/" + name);
-    for (const std::string& path : candidates) {
-        if (!std::filesystem::exists(path)) continue;
-        std::optional<Image> img = read_rgbe(path);
-        if (img && img->width % 64 == 0 && img->height % 32 == 0)
-            return downsample(*img, img->width / 64, img->height / 32);
+/// An equirectangular RGBE map box-filtered to 64 x 32, or nothing when the file is absent (and
+/// then a failure under NEU_REQUIRE_SCENES=1). A file that is there but does not decode to a map of
+/// that shape is always a failure: it must not pass as "data not installed".
+inline std::optional<Image> env_map_64x32(const std::string& path) {
+    if (!shared_file_present(path)) {
+        std::printf("note: %s not found (set NEU_SCENES_DIR); the real-image case is skipped\n", path.c_str());
+        return std::nullopt;
     }
-    return std::nullopt;
+    std::optional<Image> img = read_rgbe(path);
+    if (!img || img->width % 64 != 0 || img->height % 32 != 0) {
+        ADD_FAILURE() << path << " is there but does not read as an RGBE map of 64k x 32k pixels";
+        return std::nullopt;
+    }
+    return downsample(*img, img->width / 64, img->height / 32);
 }
+
+/// The studio HDRI of the shared scenes at 64 x 32.
+inline std::optional<Image> studio_image() { return env_map_64x32(shared_scenes_dir() + "/hdri/studio_small_03_1k.hdr"); }
 
 }  // namespace neumann::test

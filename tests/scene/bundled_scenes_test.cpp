@@ -1,12 +1,14 @@
 // Every bundled scene loads; the ones built on ../shared/scenes skip when it is absent.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "scene/scene_loader.h"
+#include "shared_data.h"
 
 using namespace neumann;
 namespace fs = std::filesystem;
@@ -23,9 +25,8 @@ std::unique_ptr<Scene> load_bundled(const std::string& name) {
     return s;
 }
 
-bool shared_scenes_present() {
-    return fs::exists(fs::path(NEU_SOURCE_DIR) / ".." / "shared" / "scenes" / "cornell-box" / "CornellBox-Original.obj");
-}
+// The bundled scenes name their meshes relative to scenes/, so NEU_SCENES_DIR cannot move them.
+const std::string shared_probe = std::string(NEU_SOURCE_DIR) + "/../shared/scenes/cornell-box/CornellBox-Original.obj";
 
 }  // namespace
 
@@ -42,7 +43,7 @@ TEST(BundledScenes, OwnScenesLoad) {
 }
 
 TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {
-    if (!shared_scenes_present()) GTEST_SKIP() << "../shared/scenes not found; skipping";
+    NEU_REQUIRE_SHARED_FILE(shared_probe);
     auto s = load_bundled("cornell-obj.json");
     ASSERT_TRUE(s);
     EXPECT_EQ(s->triangle_count(), 36u);
@@ -62,7 +63,7 @@ TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {
 }
 
 TEST(BundledScenes, SharedMeshScenesLoad) {
-    if (!shared_scenes_present()) GTEST_SKIP() << "../shared/scenes not found; skipping";
+    NEU_REQUIRE_SHARED_FILE(shared_probe);
     for (const char* name : {"bunny.json", "sponza.json"}) {
         auto s = load_bundled(name);
         ASSERT_TRUE(s) << name;
@@ -72,11 +73,15 @@ TEST(BundledScenes, SharedMeshScenesLoad) {
 
 TEST(BundledScenes, NoBundledSceneWarns) {
     // Every file in scenes/, present and future: no "renders black", no reflectance above 1.
-    size_t checked = 0;
+    size_t checked = 0, skipped = 0;
+    const bool shared = fs::exists(shared_probe);
     for (const auto& entry : fs::directory_iterator(fs::path(NEU_SOURCE_DIR) / "scenes")) {
         if (entry.path().extension() != ".json") continue;
         const std::string text = [&] { std::ifstream in(entry.path()); std::stringstream ss; ss << in.rdbuf(); return ss.str(); }();
-        if (text.find("shared/scenes/") != std::string::npos && !shared_scenes_present()) continue;
+        if (text.find("shared/scenes/") != std::string::npos && !shared) {
+            ++skipped;
+            continue;
+        }
         Diagnostics diag;
         SceneLoadOptions opt;
         opt.build_accel = false;
@@ -85,4 +90,8 @@ TEST(BundledScenes, NoBundledSceneWarns) {
         ++checked;
     }
     EXPECT_GE(checked, 5u);
+    if (skipped > 0) {
+        std::printf("note: %zu scenes built on ../shared/scenes not checked (not found)\n", skipped);
+        test::shared_file_present(shared_probe);  // a failure under NEU_REQUIRE_SCENES=1
+    }
 }
