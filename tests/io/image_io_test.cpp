@@ -1,6 +1,7 @@
 // Image readers and writers: round trips per format (with orientation checks against the raw
 // file layout), the sRGB curves, the shipped HDR maps, and clean failures.
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <iterator>
 #include <unistd.h>
 #include "film/io/image_io.h"
+#include "lights/rgbe_reader.h"
 #include "math/rng.h"
 #include "scene/loaders/read_file.h"
 #include "test_paths.h"
@@ -226,6 +228,174 @@ TEST(ImageIo, ShippedEnvironmentMapsMatchTheirDocumentedStatistics) {
         EXPECT_NEAR(mx, c.max, c.max * 0.01) << c.file;
         EXPECT_NEAR(mean, c.mean, c.mean * 0.01) << c.file;
     }
+}
+
+// ---- orientation and channel order against independent decoders ----
+
+namespace {
+
+// Pixels where a and b differ (different sizes: all of them).
+size_t pixel_mismatches(const Image& a, const Image& b) {
+    if (a.width != b.width || a.height != b.height) return std::max(a.pixels.size(), b.pixels.size()) + 1;
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i) n += !(a.pixels[i] == b.pixels[i]);
+    return n;
+}
+
+Image flipped_vertically(const Image& img) {
+    Image out(img.width, img.height);
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) out.at(x, y) = img.at(x, img.height - 1 - y);
+    return out;
+}
+
+Image flipped_horizontally(const Image& img) {
+    Image out(img.width, img.height);
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) out.at(x, y) = img.at(img.width - 1 - x, y);
+    return out;
+}
+
+Image red_blue_swapped(Image img) {
+    for (Spectrum& s : img.pixels) std::swap(s.r, s.b);
+    return img;
+}
+
+uint32_t big_endian32(const std::string& b, size_t at) {
+    return uint32_t(uint8_t(b[at])) << 24 | uint32_t(uint8_t(b[at + 1])) << 16 | uint32_t(uint8_t(b[at + 2])) << 8 |
+           uint32_t(uint8_t(b[at + 3]));
+}
+
+// A PNG written byte by byte: signature, IHDR, one IDAT holding a zlib stream of a single stored
+// (uncompressed) deflate block, IEND. rows: one string of samples per row, without filter bytes.
+std::string handmade_png(uint32_t w, uint32_t h, uint8_t bit_depth, uint8_t colour_type, const std::vector<std::string>& rows) {
+    auto crc32 = [](const std::string& s) {
+        uint32_t c = 0xFFFFFFFFu;
+        for (unsigned char ch : s) {
+            c ^= ch;
+            for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+        }
+        return c ^ 0xFFFFFFFFu;
+    };
+    auto be32 = [](uint32_t v) { return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)}; };
+    auto chunk = [&](const std::string& type, const std::string& data) {
+        return be32(uint32_t(data.size())) + type + data + be32(crc32(type + data));
+    };
+    std::string raw;
+    for (const std::string& r : rows) raw += '\0' + r;  // filter type 0 (None) on every row
+    uint32_t a = 1, b = 0;                              // Adler-32 of the uncompressed data
+    for (unsigned char ch : raw) a = (a + ch) % 65521, b = (b + a) % 65521;
+    const uint16_t len = uint16_t(raw.size());
+    std::string z = {char(0x78), char(0x01), char(0x01), char(len & 0xFF), char(len >> 8), char(~len & 0xFF), char((~len >> 8) & 0xFF)};
+    z += raw + be32(b << 16 | a);
+    const std::string ihdr = be32(w) + be32(h) + std::string{char(bit_depth), char(colour_type), 0, 0, 0};
+    return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IDAT", z) + chunk("IEND", "");
+}
+
+// The hand-made 3 x 2 picture: top row red, green, grey 0x40; bottom row white, black, blue.
+const uint8_t quadrant_rgb[2][3][3] = {{{255, 0, 0}, {0, 255, 0}, {64, 64, 64}}, {{255, 255, 255}, {0, 0, 0}, {0, 0, 255}}};
+
+Image quadrant_expected(float scale) {
+    Image img(3, 2);
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 3; ++x)
+            img.at(x, y) = Spectrum(quadrant_rgb[y][x][0] / scale, quadrant_rgb[y][x][1] / scale, quadrant_rgb[y][x][2] / scale);
+    return img;
+}
+
+}  // namespace
+
+TEST(ImageOrientation, HdrReaderMatchesTheIndependentRgbeDecoderPixelForPixel) {
+    // lights/rgbe_reader.h is a separate RGBE decoder written for the tests from Ward's format
+    // description; both read mantissas at their bucket centre and (our reader's choice, so pure
+    // colours stay pure; Radiance reads half a bucket there) a zero mantissa as 0: identical pixels.
+    for (const char* file : {"studio_small_03_1k.hdr", "venice_sunset_1k.hdr"}) {
+        const std::string p = test::scenes_dir() + "/hdri/" + file;
+        NEU_REQUIRE_FILE(p);
+        auto ours = read_ok(p);
+        std::optional<Image> ref = test::read_rgbe(p, /*zero_mantissa_is_zero=*/true);
+        ASSERT_TRUE(ours && ref) << file;
+        EXPECT_EQ(pixel_mismatches(*ours, *ref), 0u) << file;
+        // Negative controls: a flipped or channel-swapped reading is rejected by the same count
+        // (max and mean, which the statistics test checks, do not see these).
+        EXPECT_GT(pixel_mismatches(flipped_vertically(*ours), *ref), ours->pixels.size() / 2) << file;
+        EXPECT_GT(pixel_mismatches(flipped_horizontally(*ours), *ref), ours->pixels.size() / 2) << file;
+        EXPECT_GT(pixel_mismatches(red_blue_swapped(*ours), *ref), ours->pixels.size() / 2) << file;
+    }
+}
+
+TEST(ImageOrientation, HandMadePngsDecodeWithTheirPixelsInPlace) {
+    test::ScratchDir dir("img_orient");
+    struct Case { const char* name; uint8_t depth, type; int channels; float scale; };
+    for (const Case& c : {Case{"rgb8.png", 8, 2, 3, 255.0f}, Case{"rgba8.png", 8, 6, 4, 255.0f}, Case{"rgb16.png", 16, 2, 3, 65535.0f}}) {
+        std::vector<std::string> rows;
+        for (int y = 0; y < 2; ++y) {
+            std::string r;
+            for (int x = 0; x < 3; ++x) {
+                for (int ch = 0; ch < c.channels; ++ch) {
+                    const uint8_t v = ch < 3 ? quadrant_rgb[y][x][ch] : uint8_t(40 * x + 7);  // alpha is dropped
+                    r += char(v);
+                    if (c.depth == 16) r += char(v);  // 0xvvvv = v * 257, so v/255 again
+                }
+            }
+            rows.push_back(r);
+        }
+        dir.write(c.name, handmade_png(3, 2, c.depth, c.type, rows));
+        auto img = read_ok(dir.file(c.name), true);
+        ASSERT_TRUE(img) << c.name;
+        const Image want = quadrant_expected(255.0f);
+        size_t bad = 0;
+        for (size_t i = 0; i < want.pixels.size(); ++i)
+            for (int ch = 0; ch < 3; ++ch) bad += std::fabs(img->pixels[i][ch] - want.pixels[i][ch]) > 1e-6f;
+        EXPECT_EQ(bad, 0u) << c.name;
+        EXPECT_EQ(img->at(0, 0), Spectrum(1, 0, 0)) << c.name;  // top-left red
+        EXPECT_EQ(img->at(2, 1), Spectrum(0, 0, 1)) << c.name;  // bottom-right blue
+        // The same comparison rejects a flipped or channel-swapped decode.
+        for (const Image& wrong : {flipped_vertically(*img), flipped_horizontally(*img), red_blue_swapped(*img)}) {
+            size_t off = 0;
+            for (size_t i = 0; i < want.pixels.size(); ++i)
+                for (int ch = 0; ch < 3; ++ch) off += std::fabs(wrong.pixels[i][ch] - want.pixels[i][ch]) > 1e-6f;
+            EXPECT_GE(off, 4u) << c.name;
+        }
+    }
+}
+
+TEST(ImageOrientation, JpegAndPngSizesAreThoseOfTheirHeaders) {
+    // Width and height parsed here from the files: PNG IHDR, JPEG start-of-frame marker.
+    auto header_size = [](const std::string& b) -> std::pair<int, int> {
+        if (b.size() > 24 && b.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0) return {int(big_endian32(b, 16)), int(big_endian32(b, 20))};
+        for (size_t i = 2; i + 9 < b.size();) {  // JPEG: walk the marker segments up to SOF0..SOF15
+            if (uint8_t(b[i]) != 0xFF) return {-1, -1};
+            const uint8_t m = uint8_t(b[i + 1]);
+            if (m == 0xFF) { ++i; continue; }
+            const size_t len = size_t(uint8_t(b[i + 2])) << 8 | uint8_t(b[i + 3]);
+            if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC)
+                return {int(uint8_t(b[i + 7])) << 8 | uint8_t(b[i + 8]), int(uint8_t(b[i + 5])) << 8 | uint8_t(b[i + 6])};
+            i += 2 + len;
+        }
+        return {-1, -1};
+    };
+    test::ScratchDir dir("img_sizes");
+    std::vector<std::string> files;
+    dir.write("tall.png", handmade_png(1, 3, 8, 0, {"\x10", "\x20", "\x30"}));
+    files.push_back(dir.file("tall.png"));
+    const std::string sponza = test::scenes_dir() + "/sponza";
+    NEU_REQUIRE_FILE(sponza + "/00_skap.jpg");
+    for (const auto& e : std::filesystem::directory_iterator(sponza))
+        if (e.path().extension() == ".jpg") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    EXPECT_EQ(files.size(), 21u);  // the 20 textures of shared/scenes/README.md and tall.png
+    size_t non_square = 0;
+    for (const std::string& f : files) {
+        const auto [w, h] = header_size(read_bytes(f));
+        ASSERT_GT(w, 0) << f;
+        auto img = read_ok(f);
+        ASSERT_TRUE(img) << f;
+        EXPECT_EQ(img->width, w) << f;
+        EXPECT_EQ(img->height, h) << f;
+        non_square += w != h;
+    }
+    EXPECT_GT(non_square, 0u);  // a transposed reading would show
 }
 
 TEST(ImageIo, ReadsTheSponzaJpegTextures) {

@@ -12,7 +12,9 @@
 
 namespace neumann::test {
 
-inline std::optional<Image> read_rgbe(const std::string& path) {
+/// zero_mantissa_is_zero: read a zero mantissa as 0 (as film/io does) instead of half a bucket (as
+/// Radiance does).
+inline std::optional<Image> read_rgbe(const std::string& path, bool zero_mantissa_is_zero = false) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) return std::nullopt;
     struct Closer { std::FILE* f; ~Closer() { std::fclose(f); } } closer{f};
@@ -69,7 +71,8 @@ inline std::optional<Image> read_rgbe(const std::string& path) {
             const unsigned char* p = &scan[size_t(x) * 4];
             // Mantissas are read at their bucket centre, (m + 0.5) 2^(e - 136), as Radiance does.
             const float scale = p[3] == 0 ? 0.0f : std::ldexp(1.0f, int(p[3]) - 136);
-            img.at(x, y) = p[3] == 0 ? Spectrum{} : Spectrum((p[0] + 0.5f) * scale, (p[1] + 0.5f) * scale, (p[2] + 0.5f) * scale);
+            auto m = [&](unsigned char v) { return v == 0 && zero_mantissa_is_zero ? 0.0f : (v + 0.5f) * scale; };
+            img.at(x, y) = p[3] == 0 ? Spectrum{} : Spectrum(m(p[0]), m(p[1]), m(p[2]));
         }
     }
     return img;
