@@ -64,11 +64,23 @@ TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {
 
 TEST(BundledScenes, SharedMeshScenesLoad) {
     NEU_REQUIRE_SHARED_FILE(shared_probe);
-    for (const char* name : {"bunny.json", "sponza.json"}) {
-        auto s = load_bundled(name);
-        ASSERT_TRUE(s) << name;
-        EXPECT_GT(s->triangle_count(), 60000u) << name;
+    // Exact counts from shared/scenes/README.md (counted there independently of our loaders):
+    // the bunny's 69,451 triangles plus six two-triangle quads; Sponza's 66,454 alone, one of them
+    // the degenerate face of its "doors" object (README), which the structure skips.
+    struct Case { const char* name; size_t triangles, degenerate; };
+    for (const Case& c : {Case{"bunny.json", 69451 + 6 * 2, 0}, Case{"sponza.json", 66454, 1}}) {
+        auto s = load_bundled(c.name);
+        ASSERT_TRUE(s) << c.name;
+        EXPECT_EQ(s->triangle_count(), c.triangles) << c.name;
+        EXPECT_EQ(s->accel()->stats().skipped_triangles, c.degenerate) << c.name;
     }
+    // The dragon: 871,414 triangles and the floor quad (no structure built: only the counts).
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto dragon = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/dragon.json", diag, opt);
+    ASSERT_TRUE(dragon) << diag.to_string();
+    EXPECT_EQ(dragon->triangle_count(), 871414u + 2);
 }
 
 TEST(BundledScenes, NoBundledSceneWarns) {
