@@ -68,13 +68,26 @@ TEST(Cli, BrokenSceneNamesFileAndLineAndKeepsExistingOutput) {
 }
 
 TEST(Cli, UnwritableOutputFailsBeforeRendering) {
-    CliRun r = run("render " + scenes + "/cornell-box.json -o /nonexistent/dir/out.png --spp 1 -q");
+    // With 2^24 samples per pixel (the most allowed) a render takes hours: answering within a few seconds proves
+    // the command was refused before rendering. Killed after 3 s; 137 is timeout's "killed".
+    const std::string huge = " --spp 16777216 -q";
+    auto timed_code = [&](const std::string& args) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const int status = std::system(("timeout -s KILL 3 " + exe + " " + args + " 2> /dev/null > /dev/null").c_str());
+        return std::pair{WIFEXITED(status) ? WEXITSTATUS(status) : -1,
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+    };
+    CliRun r = run("render " + scenes + "/cornell-box.json -o /nonexistent/dir/out.png" + huge);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("/nonexistent/dir"), std::string::npos) << r.err;
-    EXPECT_EQ(run("render " + scenes + "/cornell-box.json -o out.tiff -q").code, 2);
-    EXPECT_EQ(run("render " + scenes + "/cornell-box.json --integrator nope -q").code, 2);
-    EXPECT_EQ(run("render " + scenes + "/cornell-box.json --resolution 12by5 -q").code, 2);
-    EXPECT_EQ(run("render " + scenes + "/cornell-box.json --bogus-flag").code, 2);
+    for (const std::string args : {"-o /nonexistent/dir/out.png", "-o out.tiff", "--integrator nope", "--resolution 12by5", "--bogus-flag"}) {
+        const auto [code, s] = timed_code("render " + scenes + "/cornell-box.json " + args + huge);
+        EXPECT_EQ(code, 2) << args;
+        EXPECT_LT(s, 2.5) << args << " took " << s << " s: it rendered before refusing";
+    }
+    // Negative control: the same command with valid arguments is still rendering when killed.
+    const auto [code, s] = timed_code("render " + scenes + "/cornell-box.json -o " + scratch("never.png").string() + huge);
+    EXPECT_EQ(code, 137) << "a valid render with 2^24 spp finished in " << s << " s: the bound proves nothing";
 }
 
 TEST(Cli, RendersEveryFormatAndWritesStats) {
