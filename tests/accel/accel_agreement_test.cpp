@@ -12,17 +12,32 @@ namespace {
 
 class AccelAgreement : public ::testing::TestWithParam<Subject> {
   protected:
-    // Embree is not watertight and rounds differently, so it is held to the random rays only.
+    // Embree is not watertight and rounds differently, so it is held to the random rays only: the
+    // adversarial cases it is exempt from are listed here, each is still run and its disagreements
+    // printed, and a case outside the list cannot be exempted quietly.
     void expect_agrees(const Mesh& m, const std::vector<Ray>& rays, const char* what, bool adversarial = true) {
-        if (adversarial && GetParam().kind == AccelKind::Embree) return;
         auto oracle = build_accel(AccelKind::BruteForce, m.input());
         auto subject = build_subject(GetParam(), m.input());
         ASSERT_TRUE(subject) << "structure unavailable";
         const Agreement a = compare(*oracle, *subject, rays);
+        if (adversarial && GetParam().kind == AccelKind::Embree) {
+            static const std::set<std::string> embree_exempt = {"vertex/edge rays", "axis-parallel rays", "clipped rays",
+                                                                "rays from inside"};
+            ASSERT_TRUE(embree_exempt.count(what)) << "'" << what << "' is not in Embree's list of exempt cases";
+            ++exempted_;
+            std::printf("embree exempt (%zu): %s on %s: %zu of %zu rays disagree, %zu any-hit disagreements\n", exempted_,
+                        what, m.name.c_str(), a.mismatches, a.rays, a.any_hit_disagreements);
+            return;
+        }
         EXPECT_EQ(a.mismatches, 0u) << what << " on " << m.name << " (" << m.triangles() << " tris): " << a.first_failure;
         EXPECT_EQ(a.any_hit_disagreements, 0u) << what << " on " << m.name;
         EXPECT_EQ(subject->stats().skipped_triangles, oracle->stats().skipped_triangles);
     }
+    void TearDown() override {
+        if (exempted_ > 0) std::printf("embree: %zu adversarial cases not held to the oracle in this test\n", exempted_);
+        if (GetParam().kind != AccelKind::Embree) EXPECT_EQ(exempted_, 0u);
+    }
+    size_t exempted_ = 0;
 };
 
 std::vector<Ray> vertex_and_edge_rays(const Mesh& m, size_t n, uint64_t seed) {
@@ -146,7 +161,8 @@ TEST_P(AccelAgreement, EmptyAndSingleTriangle) {
     Mesh one{"single"};
     one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
     one.indices = {0, 1, 2};
-    expect_agrees(one, random_rays(one, 1000, 16), "random rays");  // many start in its plane
+    // Many start in its plane; Embree agrees here too, so it is held to it.
+    expect_agrees(one, random_rays(one, 1000, 16), "random rays", false);
     auto b = build_subject(GetParam(), one.input());
     ASSERT_TRUE(b->intersect({{0.2f, 0.3f, 1}, {0, 0, -1}}, h));
     EXPECT_EQ(h.prim, 0u);

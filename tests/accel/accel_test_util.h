@@ -1,9 +1,12 @@
 // The structures under test (each BVH kernel separately) and the comparison against the oracle.
 #pragma once
 #include <gtest/gtest.h>
+#include <cstdio>
 #include <cstdlib>
+#include <set>
 #include <string>
 #include "accel/accel.h"
+#include "accel/cpu_features.h"
 #include "test_meshes.h"
 
 namespace neumann::test {
@@ -27,9 +30,23 @@ inline std::vector<Subject> subjects(bool with_embree = true) {
 }
 
 inline std::unique_ptr<Accel> build_subject(const Subject& s, const TriangleInput& in) {
+    // Restore what the environment held (NEU_ACCEL_SIMD=scalar for the whole run must stay set).
+    const char* outer = std::getenv("NEU_ACCEL_SIMD");
+    const std::string saved = outer ? outer : "";
     if (*s.simd) setenv("NEU_ACCEL_SIMD", s.simd, 1);
     auto a = build_accel(s.kind, in);
-    unsetenv("NEU_ACCEL_SIMD");
+    // The kernel this build selected (the structures read the same level at each build): on a CPU
+    // without AVX2 "bvh" and "kdtree" test the scalar kernel, and the output must say so.
+    const char* kernel = detail::simd_level_name(detail::simd_level());
+    if (outer) setenv("NEU_ACCEL_SIMD", saved.c_str(), 1); else unsetenv("NEU_ACCEL_SIMD");
+    if (s.kind == AccelKind::Bvh || s.kind == AccelKind::BvhSpatialSplits || s.kind == AccelKind::KdTree) {
+        static std::set<std::string> named;
+        if (named.insert(s.label).second) {
+            std::printf("subject %s: %s kernel%s\n", s.label, kernel,
+                        !*s.simd && std::string(kernel) != "avx2" ? " (no AVX2 on this CPU: the SIMD kernel is not tested)" : "");
+            ::testing::Test::RecordProperty(std::string("kernel_") + s.label, kernel);
+        }
+    }
     return a;
 }
 
