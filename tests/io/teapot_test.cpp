@@ -162,3 +162,32 @@ TEST(Teapot, SharedTeapotObjVerticesLieOnOurSurface) {
     std::printf("  worst distance of a teapot.obj vertex to the surface: %.2e\n", worst);
     EXPECT_LT(worst, 1e-3);
 }
+
+TEST(Teapot, SharedTeapotObjIsOurTessellationAtTenByTen) {
+    // teapot.obj (6,320 triangles = 32 patches x 10 x 10 cells x 2, less the 80 pole cells) is the
+    // published patches evaluated by other software at u, v = i/10: its vertices and ours at
+    // subdivision 10 must be the same set, compared without our evaluator.
+    const std::string path = test::scenes_dir() + "/teapot/teapot.obj";
+    NEU_REQUIRE_FILE(path);
+    Diagnostics d;
+    auto obj = load_obj(path, d);
+    ASSERT_TRUE(obj) << d.to_string();
+    const TriangleMesh m = make_utah_teapot(10);
+    EXPECT_EQ(obj->mesh.triangle_count(), m.triangle_count());
+    auto worst_nearest = [](const std::vector<Vec3f>& from, const std::vector<Vec3f>& to) {
+        float worst = 0;
+        for (const Vec3f& q : from) {
+            float best = infinity;
+            for (const Vec3f& p : to) best = std::min(best, distance_squared(q, p));
+            worst = std::max(worst, best);
+        }
+        return std::sqrt(worst);
+    };
+    const float obj_to_ours = worst_nearest(obj->mesh.positions, m.positions);
+    const float ours_to_obj = worst_nearest(m.positions, obj->mesh.positions);
+    std::printf("  teapot.obj vs subdivision 10: worst %.2e one way, %.2e the other\n", obj_to_ours, ours_to_obj);
+    EXPECT_LT(obj_to_ours, 2e-5f);  // the file prints 6 decimals
+    EXPECT_LT(ours_to_obj, 2e-5f);
+    // Negative control: subdivision 9 is the same surface, but not the same vertices.
+    EXPECT_GT(worst_nearest(obj->mesh.positions, make_utah_teapot(9).positions), 1e-3f);
+}
