@@ -1,12 +1,14 @@
 // Every bundled scene loads; the ones built on ../shared/scenes skip when it is absent.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "scene/scene_loader.h"
+#include "shared_data.h"
 
 using namespace neumann;
 namespace fs = std::filesystem;
@@ -23,9 +25,8 @@ std::unique_ptr<Scene> load_bundled(const std::string& name) {
     return s;
 }
 
-bool shared_scenes_present() {
-    return fs::exists(fs::path(NEU_SOURCE_DIR) / ".." / "shared" / "scenes" / "cornell-box" / "CornellBox-Original.obj");
-}
+// The bundled scenes name their meshes relative to scenes/, so NEU_SCENES_DIR cannot move them.
+const std::string shared_probe = std::string(NEU_SOURCE_DIR) + "/../shared/scenes/cornell-box/CornellBox-Original.obj";
 
 }  // namespace
 
@@ -42,7 +43,7 @@ TEST(BundledScenes, OwnScenesLoad) {
 }
 
 TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {
-    if (!shared_scenes_present()) GTEST_SKIP() << "../shared/scenes not found; skipping";
+    NEU_REQUIRE_SHARED_FILE(shared_probe);
     auto s = load_bundled("cornell-obj.json");
     ASSERT_TRUE(s);
     EXPECT_EQ(s->triangle_count(), 36u);
@@ -62,21 +63,37 @@ TEST(BundledScenes, ObjCornellBoxBringsItsMtlMaterialsAndLight) {
 }
 
 TEST(BundledScenes, SharedMeshScenesLoad) {
-    if (!shared_scenes_present()) GTEST_SKIP() << "../shared/scenes not found; skipping";
-    for (const char* name : {"bunny.json", "sponza.json"}) {
-        auto s = load_bundled(name);
-        ASSERT_TRUE(s) << name;
-        EXPECT_GT(s->triangle_count(), 60000u) << name;
+    NEU_REQUIRE_SHARED_FILE(shared_probe);
+    // Exact counts from shared/scenes/README.md (counted there independently of our loaders):
+    // the bunny's 69,451 triangles plus six two-triangle quads; Sponza's 66,454 alone, one of them
+    // the degenerate face of its "doors" object (README), which the structure skips.
+    struct Case { const char* name; size_t triangles, degenerate; };
+    for (const Case& c : {Case{"bunny.json", 69451 + 6 * 2, 0}, Case{"sponza.json", 66454, 1}}) {
+        auto s = load_bundled(c.name);
+        ASSERT_TRUE(s) << c.name;
+        EXPECT_EQ(s->triangle_count(), c.triangles) << c.name;
+        EXPECT_EQ(s->accel()->stats().skipped_triangles, c.degenerate) << c.name;
     }
+    // The dragon: 871,414 triangles and the floor quad (no structure built: only the counts).
+    Diagnostics diag;
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    auto dragon = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/dragon.json", diag, opt);
+    ASSERT_TRUE(dragon) << diag.to_string();
+    EXPECT_EQ(dragon->triangle_count(), 871414u + 2);
 }
 
 TEST(BundledScenes, NoBundledSceneWarns) {
     // Every file in scenes/, present and future: no "renders black", no reflectance above 1.
-    size_t checked = 0;
+    size_t checked = 0, skipped = 0;
+    const bool shared = fs::exists(shared_probe);
     for (const auto& entry : fs::directory_iterator(fs::path(NEU_SOURCE_DIR) / "scenes")) {
         if (entry.path().extension() != ".json") continue;
         const std::string text = [&] { std::ifstream in(entry.path()); std::stringstream ss; ss << in.rdbuf(); return ss.str(); }();
-        if (text.find("shared/scenes/") != std::string::npos && !shared_scenes_present()) continue;
+        if (text.find("shared/scenes/") != std::string::npos && !shared) {
+            ++skipped;
+            continue;
+        }
         Diagnostics diag;
         SceneLoadOptions opt;
         opt.build_accel = false;
@@ -85,4 +102,8 @@ TEST(BundledScenes, NoBundledSceneWarns) {
         ++checked;
     }
     EXPECT_GE(checked, 5u);
+    if (skipped > 0) {
+        std::printf("note: %zu scenes built on ../shared/scenes not checked (not found)\n", skipped);
+        test::shared_file_present(shared_probe);  // a failure under NEU_REQUIRE_SCENES=1
+    }
 }
