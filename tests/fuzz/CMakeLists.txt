@@ -18,7 +18,10 @@ foreach(name ${NEU_FUZZ_TARGETS})
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
       list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
     endif()
-    add_test(NAME fuzz.replay.${name} COMMAND fuzz_replay_${name} ${inputs})
-    set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS fuzz)
+    # Every input decodes in milliseconds; the slow ones the fuzzer found took seconds before
+    # their bounds (a 72-byte TGA claiming 16M pixels: 3 s). Each input gets 1 s, the sanitizer
+    # build included, and the whole replay 30 s.
+    add_test(NAME fuzz.replay.${name} COMMAND fuzz_replay_${name} --max-seconds-per-input=1 ${inputs})
+    set_tests_properties(fuzz.replay.${name} PROPERTIES LABELS fuzz TIMEOUT 30)
   endif()
 endforeach()

@@ -1,6 +1,7 @@
 // Image readers and writers: round trips per format (with orientation checks against the raw
 // file layout), the sRGB curves, the shipped HDR maps, and clean failures.
 #include <gtest/gtest.h>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -374,6 +375,26 @@ TEST(ImageIoErrors, ImageClaimingMorePixelsThanItsBytesCanHoldIsRefused) {
     std::string error;
     EXPECT_FALSE(decode_image(bytes, "tga", true, error));
     EXPECT_NE(error.find("image claims 2047x62975 pixels from only 32 bytes"), std::string::npos) << error;
+}
+
+// The fuzzer's two slow TGAs (72 and 550 bytes, each claiming about 16M pixels) took 4 and 6 s to
+// decode from nothing; they are refused by the same bound, at once.
+TEST(ImageIoErrors, SlowRunLengthTgasAreRefusedAtOnce) {
+    const struct { const char* name; const char* message; } inputs[] = {
+        {"tga-rle-72-bytes-claiming-16m-pixels", "image claims 65278x254 pixels from only 71 bytes"},
+        {"tga-rle-550-bytes-slow", "image claims 65496x224 pixels from only 549 bytes"}};
+    for (const auto& in : inputs) {
+        std::ifstream f(std::string(NEU_SOURCE_DIR) + "/tests/fuzz/regressions/texture/" + in.name, std::ios::binary);
+        std::string bytes{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+        ASSERT_GT(bytes.size(), 1u) << in.name;
+        bytes.erase(0, 1);  // the fuzz target's format byte
+        std::string error;
+        const auto start = std::chrono::steady_clock::now();
+        EXPECT_FALSE(decode_image(bytes, "tga", true, error)) << in.name;
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        EXPECT_NE(error.find(in.message), std::string::npos) << in.name << ": " << error;
+        EXPECT_LT(seconds, 0.5) << in.name;  // a refusal reads the header only (sanitizer builds too)
+    }
 }
 
 // stb_image handed memcpy a null pointer for an empty first IDAT chunk (UBSan, found by
