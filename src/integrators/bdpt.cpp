@@ -42,10 +42,21 @@ bool unoccluded(const Scene& scene, const PathVertex& a, const PathVertex& b, ui
     return !scene.occluded(r);
 }
 
+bool drops_correction(const BdptTestHooks* hooks) { return hooks && hooks->drop_shading_normal_correction; }
+
+// f |cos| at a light-subpath vertex toward `next`; the test hook takes the adjoint factor of
+// shading normals (eq. 19) back out.
+Spectrum importance_f(const PathVertex& v, const PathVertex& next, const BdptTestHooks* hooks) {
+    Spectrum f = vertex_f(v, next, Transport::Importance);
+    if (!drops_correction(hooks) || f.is_black()) return f;
+    Vec3f wi = next.infinite ? -next.ng : normalize(next.p - v.p);
+    return f / v.bsdf->adjoint_correction(v.wo, wi, Transport::Importance);
+}
+
 }  // namespace
 
 int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
-                Transport mode, PathVertex* path, uint64_t& rays) {
+                Transport mode, PathVertex* path, uint64_t& rays, const BdptTestHooks* hooks) {
     if (max_vertices <= 0) return 0;
     int n = 0;
     float pdf_fwd = pdf_w;
@@ -76,6 +87,8 @@ int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, fl
         Vec2f u = sampler.get_2d();
         auto bs = v.bsdf->sample(v.wo, u_lobe, u, mode);
         if (!bs) break;
+        if (mode == Transport::Importance && drops_correction(hooks))
+            bs->weight = bs->weight / v.bsdf->adjoint_correction(v.wo, bs->wi, mode);
         beta *= bs->weight;
         pdf_fwd = bs->pdf;
         float pdf_rev = v.bsdf->pdf(bs->wi, v.wo, other(mode));
@@ -102,7 +115,8 @@ int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler
                        rays) + 1;
 }
 
-int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays) {
+int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
+                           const BdptTestHooks* hooks) {
     if (max_vertices <= 0 || scene.light_sampler.size() == 0) return 0;
     float u_light = sampler.get_1d();
     Vec2f u_pos = sampler.get_2d(), u_dir = sampler.get_2d();
@@ -131,7 +145,8 @@ int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertice
         Vec3f p_error = abs(ray.o) * gamma_bound(16) + Vec3f(1e-30f);
         ray.o = offset_ray_origin(ray.o, p_error, e.n_light, ray.d);
     }
-    int n = random_walk(scene, ray, sampler, beta, e.pdf_dir_w, max_vertices - 1, Transport::Importance, path + 1, rays) + 1;
+    int n = random_walk(scene, ray, sampler, beta, e.pdf_dir_w, max_vertices - 1, Transport::Importance, path + 1, rays,
+                        hooks) + 1;
     if (v0.infinite) {
         // For infinite lights the roles swap: the "position" is the direction (solid angle, over all
         // infinite lights), the "direction" the point on the disk, whose planar density becomes an
@@ -252,7 +267,7 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         if (!cs || !(cs->pdf_w > 0)) return {};
         sampled = make_camera_vertex(cs->p_lens, cs->importance / cs->pdf_w);
         has_sampled = true;
-        L = qs.beta * vertex_f(qs, sampled, Transport::Importance) * sampled.beta;
+        L = qs.beta * importance_f(qs, sampled, hooks) * sampled.beta;
         if (L.is_black() || !unoccluded(scene, qs, sampled, rays)) return {};
         raster = cs->raster;
     } else if (s == 1) {
@@ -286,7 +301,7 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         if (!qs.connectible() || !pt.connectible()) return {};
         float d2 = distance_squared(qs.p, pt.p);
         if (!(d2 > 0)) return {};
-        L = qs.beta * vertex_f(qs, pt, Transport::Importance) * vertex_f(pt, qs, Transport::Radiance) * pt.beta / d2;
+        L = qs.beta * importance_f(qs, pt, hooks) * vertex_f(pt, qs, Transport::Radiance) * pt.beta / d2;
         if (L.is_black() || !unoccluded(scene, qs, pt, rays)) return {};
     }
     if (L.is_black()) return {};
@@ -348,7 +363,7 @@ Spectrum BdptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
 
     Sampler light_sampler(scene.settings.sampler, ctx.sampler_spp, light_path_seed(ctx.options.seed));
     light_sampler.start_pixel_sample(x, y, index);
-    const int nl = generate_light_subpath(scene, light_sampler, max_depth + 1, light_buf.data(), ctx.counters.rays);
+    const int nl = generate_light_subpath(scene, light_sampler, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
 
     // Connection numbers (lens and light points) from a stream keyed by the same sample.
     Pcg32 rng = Pcg32::stream(hash_combine(ctx.options.seed, 0x636f6e6e656374ull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),

@@ -12,14 +12,14 @@ Spectrum LightTracerIntegrator::sample_pixel(int x, int y, int index, Sampler& s
     thread_local std::vector<PathVertex> light_buf;
     if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));
     // The light path is keyed by (seed, pass, path index); the pixel sampler is exactly that key.
-    const int nl = generate_light_subpath(scene, sampler, max_depth + 1, light_buf.data(), ctx.counters.rays);
+    const int nl = generate_light_subpath(scene, sampler, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
     Pcg32 rng = Pcg32::stream(hash_combine(ctx.options.seed, 0x6c74636f6e6eull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),
                               uint64_t(uint32_t(index)));
     std::span<const PathVertex> lig(light_buf.data(), size_t(nl));
     for (int s = 2; s <= nl; ++s) {
         Vec2f raster;
         float w = 0;
-        Spectrum c = connect_bdpt(scene, lig, {}, s, 1, rng, raster, w, ctx.counters.rays, nullptr, false);
+        Spectrum c = connect_bdpt(scene, lig, {}, s, 1, rng, raster, w, ctx.counters.rays, &test_hooks, false);
         if (c.is_black()) continue;
         if (!c.is_valid()) { ++ctx.counters.invalid; continue; }
         ctx.splats.add(raster, c * test_hooks.splat_scale);

@@ -10,7 +10,7 @@ namespace neumann {
 class LightTracerIntegrator : public PixelIntegrator {
   public:
     const char* name() const override { return "light"; }
-    BdptTestHooks test_hooks;  // only splat_scale is read
+    BdptTestHooks test_hooks;  // splat_scale and drop_shading_normal_correction are read
 
   protected:
     Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override { return {}; }

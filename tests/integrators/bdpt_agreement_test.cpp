@@ -3,7 +3,8 @@
 // directional light (TESTING.md D). Each estimate's error bar comes from K = 16 independent runs
 // (seeds), so it is valid for splatted estimators too. Light tracing is compared only on pixels it
 // can see (no emitter, no delta surface, no sky at the first hit). Negative controls: a splat scale
-// off by (1 + 1/width) and an MIS weight whose light-side ratios lost their power must be rejected.
+// off by (1 + 1/width), an MIS weight whose light-side ratios lost their power and light paths
+// without the shading-normal adjoint factor must be rejected.
 #include "bdpt_helpers.h"
 
 #include "integrators/path.h"
@@ -26,7 +27,9 @@ std::vector<Case> cases() {
     return {{"cornell-area", small_cornell("area"), 64, 32, 16, true},
             {"cornell-point", small_cornell("point", true), 32, 32, 8, true},
             {"cornell-spot", small_cornell("spot", true), 32, 32, 8, false},
-            {"environment", env_scene(), 32, 64, 8, false}};
+            // The light paths carry little of the environment scene: it takes 512 spp to bring the
+            // light tracer's error bar well below the splat control's slip (see below).
+            {"environment", env_scene(), 32, 512, 8, false}};
 }
 
 constexpr int kDepth = 5;
@@ -47,17 +50,15 @@ TEST(Agreement, LightTracerMatchesPathTracerWhereItCanSee) {
         // The between-run estimate of the light tracer's standard error itself scatters by about
         // 20 % (heavy-tailed splats), so the noise bound leaves that room.
         EXPECT_LT(g.image_rel_se, 0.02) << c.name << ": too noisy to be a test";
-        // Negative control: every splat scaled by (1 + 1/W), the classic normalisation slip. It is
-        // required to be caught only where the test has the power to see it (the slip is at least
-        // five standard errors of the whole-image mean); in the environment scene the light paths
-        // carry little of the image and the slip stays within the noise in some seeds.
+        // Negative control: every splat scaled by (1 + 1/W), the classic normalisation slip, in
+        // every scene. The test must have the power to see it: the slip is at least five standard
+        // errors of the whole-image mean (a noisier run fails rather than skipping the control).
         const float slip = 1.0f / float(scene->camera.width());
-        if (slip > 5 * g.image_rel_se) {
-            LightTracerIntegrator broken;
-            broken.test_hooks.splat_scale = 1 + slip;
-            Agreement gb = compare(block_stats(*scene, broken, c.spp_light, kDepth, kRuns, kBlocks, mask, 200), ref);
-            EXPECT_FALSE(agrees(gb)) << c.name << " (splat x(1+1/W) must be rejected): " << describe(gb);
-        }
+        EXPECT_LT(5 * g.image_rel_se, slip) << c.name << ": too noisy for the splat control";
+        LightTracerIntegrator broken;
+        broken.test_hooks.splat_scale = 1 + slip;
+        Agreement gb = compare(block_stats(*scene, broken, c.spp_light, kDepth, kRuns, kBlocks, mask, 200), ref);
+        EXPECT_FALSE(agrees(gb)) << c.name << " (splat x(1+1/W) must be rejected): " << describe(gb);
     }
 }
 
@@ -97,6 +98,9 @@ TEST(Agreement, LightTracerAndBdptAgreeOnPointLightCausticsPathTracingCannotSee)
     BlockStats bd = block_stats(*scene, bdpt, 8, kDepth, kRuns, kBlocks, mask, 600);
     Agreement g = compare(bd, lt);
     EXPECT_TRUE(agrees(g)) << describe(g);
+    // Small error bars per block as well as for the image: the caustic covers only a few blocks.
+    EXPECT_LT(g.image_rel_se, 0.01) << "too noisy to be a test: " << describe(g);
+    EXPECT_LT(g.max_rel_se, 0.05) << "too noisy to be a test: " << describe(g);
     // The caustic is really there: path tracing misses it and is rejected by the same test.
     PathIntegrator path;
     Agreement gp = compare(block_stats(*scene, path, 32, kDepth, kRuns, kBlocks, mask, 700), lt);
@@ -104,22 +108,32 @@ TEST(Agreement, LightTracerAndBdptAgreeOnPointLightCausticsPathTracingCannotSee)
 }
 
 TEST(Agreement, LightTracerMatchesPathTracerOnInterpolatedNormals) {
-    // A coarse teapot has shading normals far from its geometric ones: without the adjoint
-    // correction in importance mode (docs/bdpt.md eq. 19) light tracing is brighter on its lit side
-    // (block z up to 7 in this set-up when the correction was removed by hand).
+    // The coarsest teapot (one quad per Bezier patch) has shading normals far from its geometric
+    // ones: light paths need the adjoint correction in importance mode (docs/bdpt.md eq. 19). The
+    // correction is unbounded where a facet is edge-on to the light but its shading normal is not,
+    // so the light tracer's error bar has a heavy tail (0.8-2.5 % of the image over 23 seeds at
+    // 48 spp), hence the loose noise bound; the control is rejected at block |z| 24-30 (64 spp).
+    // At 3 subdivisions the facets are fine enough that a missing correction hid in the noise.
     auto scene = scene_from_json(R"({
       "camera": {"position": [0, 2.5, 5], "look_at": [0, 0.7, 0], "fov": 35, "resolution": [24, 24]},
       "sampler": {"type": "independent"},
       "materials": {"floor": {"type": "diffuse", "albedo": 0.5}, "tea": {"type": "diffuse", "albedo": 0.8}},
       "shapes": [{"type": "quad", "material": "floor", "vertices": [[-4, 0, -4], [-4, 0, 4], [4, 0, 4], [4, 0, -4]]},
-                 {"type": "teapot", "subdivisions": 3, "material": "tea", "transform": {"scale": 0.5}}],
+                 {"type": "teapot", "subdivisions": 1, "material": "tea", "transform": {"scale": 0.5}}],
       "lights": [{"type": "point", "position": [1.5, 3, 2], "intensity": 8}]})");
     ASSERT_TRUE(scene);
     auto mask = light_tracing_visible(*scene);
     PathIntegrator path;
     LightTracerIntegrator light;
-    Agreement g = compare(block_stats(*scene, light, 32, 3, kRuns, kBlocks, mask, 800),
-                          block_stats(*scene, path, 32, 3, kRuns, kBlocks, mask, 900));
+    const int spp = 64;
+    BlockStats ref = block_stats(*scene, path, spp, 3, kRuns, kBlocks, mask, 900);
+    Agreement g = compare(block_stats(*scene, light, spp, 3, kRuns, kBlocks, mask, 800), ref);
     EXPECT_TRUE(agrees(g)) << describe(g);
-    EXPECT_LT(g.image_rel_se, 0.015);
+    EXPECT_LT(g.image_rel_se, 0.03) << "too noisy to be a test: " << describe(g);
+    // Negative control: light paths without the adjoint factor (their BSDF values and sampled
+    // weights as in radiance mode) are rejected.
+    LightTracerIntegrator broken;
+    broken.test_hooks.drop_shading_normal_correction = true;
+    Agreement gb = compare(block_stats(*scene, broken, spp, 3, kRuns, kBlocks, mask, 800), ref);
+    EXPECT_FALSE(agrees(gb)) << "light paths without the shading-normal correction must be rejected: " << describe(gb);
 }
