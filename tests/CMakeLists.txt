@@ -13,7 +13,9 @@ function(neu_add_test_folder folder layer)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     NEU_SOURCE_DIR="${PROJECT_SOURCE_DIR}" NEU_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 120
+  # NO_PRETTY_VALUES: a parameterised test is named by its name generator alone; CMake would
+  # otherwise append gtest's "# GetParam() = ..." comment to every named instance.
+  gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 120 NO_PRETTY_VALUES
                        PROPERTIES LABELS ${folder})
 endfunction()
 

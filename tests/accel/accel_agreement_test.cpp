@@ -163,8 +163,7 @@ TEST_P(AccelAgreement, RealMesh) {
     expect_agrees(m, vertex_and_edge_rays(m, 1000, 18), "vertex/edge rays");
 }
 
-INSTANTIATE_TEST_SUITE_P(All, AccelAgreement, ::testing::ValuesIn(subjects()),
-                         [](const ::testing::TestParamInfo<Subject>& i) { return std::string(i.param.label); });
+INSTANTIATE_TEST_SUITE_P(All, AccelAgreement, ::testing::ValuesIn(subjects()), subject_name);
 
 // A structure that answers wrongly must be caught by the same comparison (negative control):
 // a "subject" that drops every tenth triangle disagrees with the oracle.

@@ -67,8 +67,7 @@ TEST_P(Watertight, RaysFromInsideNeverEscape) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(All, Watertight, ::testing::ValuesIn(subjects(/*with_embree=*/false)),
-                         [](const ::testing::TestParamInfo<Subject>& i) { return std::string(i.param.label); });
+INSTANTIATE_TEST_SUITE_P(All, Watertight, ::testing::ValuesIn(subjects(/*with_embree=*/false)), subject_name);
 
 // Negative control: the same rays and counter catch a test that treats points on an edge as
 // outside (the classic non-watertight choice), and a plain Moller-Trumbore in float.
@@ -174,8 +173,7 @@ TEST_P(Robustness, GarbageTrianglesAreSkipped) {
     EXPECT_GE(h.prim, 500u + 201u);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, Robustness, ::testing::ValuesIn(subjects()),
-                         [](const ::testing::TestParamInfo<Subject>& i) { return std::string(i.param.label); });
+INSTANTIATE_TEST_SUITE_P(All, Robustness, ::testing::ValuesIn(subjects()), subject_name);
 
 // Parallel builds give the same tree as serial ones: same statistics and bit-identical hits.
 TEST(ParallelBuild, SameTreeForAnyThreadCount) {

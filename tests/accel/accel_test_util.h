@@ -2,6 +2,7 @@
 #pragma once
 #include <gtest/gtest.h>
 #include <cstdlib>
+#include <ostream>
 #include <string>
 #include "accel/accel.h"
 #include "test_meshes.h"
@@ -11,8 +12,17 @@ namespace neumann::test {
 struct Subject {
     AccelKind kind;
     const char* simd;  // value for NEU_ACCEL_SIMD during the build ("" = best available)
-    const char* label;
+    const char* label;  // test-name suffix: letters, digits and '_' only (gtest_discover_tests)
 };
+
+// Failure messages print the configuration instead of the struct's bytes (which hold pointers,
+// so they changed from run to run).
+inline void PrintTo(const Subject& s, std::ostream* os) {
+    *os << s.label << " (--accel " << accel_kind_name(s.kind) << ", NEU_ACCEL_SIMD=" << (*s.simd ? s.simd : "best") << ")";
+}
+
+/// Name generator for INSTANTIATE_TEST_SUITE_P over subjects(): "bvh_scalar", "kdtree", ...
+inline std::string subject_name(const ::testing::TestParamInfo<Subject>& info) { return info.param.label; }
 
 inline std::vector<Subject> subjects(bool with_embree = true) {
     std::vector<Subject> s = {{AccelKind::Bvh, "", "bvh"},
