@@ -27,19 +27,19 @@ float gaussian_pdf_unit(float x, float sigma_scale) {
 
 TEST(PixelFilter, BoxCoversThePixelUniformly) {
     PixelFilter box(FilterKind::Box);
-    auto r = stat::chi2_interval([&](float u, float) { return std::optional<float>(box.sample_offset({u, 0.3f}).x + 0.5f); },
-                                 [](float) { return 1.0f; }, {.samples = 200000, .x_bins = 40, .seed = 3});
+    auto r = chi2_interval([&](float u, float) { return std::optional<float>(box.sample_offset({u, 0.3f}).x + 0.5f); },
+                           [](float) { return 1.0f; }, {.samples = 200000, .x_bins = 40, .seed = 3});
     EXPECT_TRUE(r.passed) << r.summary;
 }
 
 TEST(PixelFilter, GaussianOffsetsFollowTheGaussian) {
     PixelFilter g(FilterKind::Gaussian);
     auto sample = [&](float u, float) { return std::optional<float>(g.sample_offset({u, 0.5f}).x / 3.0f + 0.5f); };
-    auto r = stat::chi2_interval(sample, [](float x) { return gaussian_pdf_unit(x, 1.0f); },
-                                 {.samples = 200000, .x_bins = 60, .tests = 2, .seed = 5, .parallel = false});
+    auto r = chi2_interval(sample, [](float x) { return gaussian_pdf_unit(x, 1.0f); },
+                           {.samples = 200000, .x_bins = 60, .tests = 2, .seed = 5, .parallel = false});
     EXPECT_TRUE(r.passed) << r.summary;
     // Negative control: a Gaussian 10% wider is rejected by the same test.
-    auto wrong = stat::chi2_interval(sample, [](float x) { return gaussian_pdf_unit(x, 1.1f); },
-                                     {.samples = 200000, .x_bins = 60, .tests = 2, .seed = 5, .parallel = false});
+    auto wrong = chi2_interval(sample, [](float x) { return gaussian_pdf_unit(x, 1.1f); },
+                               {.samples = 200000, .x_bins = 60, .tests = 2, .seed = 5, .parallel = false});
     EXPECT_FALSE(wrong.passed) << wrong.summary;
 }

@@ -10,32 +10,32 @@ using namespace neumann;
 
 TEST(IncompleteGamma, ClosedForms) {
     for (double x : {0.01, 0.5, 1.0, 3.0, 10.0, 40.0}) {
-        EXPECT_NEAR(stat::regularized_gamma_q(1, x), std::exp(-x), 1e-12 * std::max(1.0, std::exp(-x) * 1e3));
-        EXPECT_NEAR(stat::regularized_gamma_p(0.5, x), std::erf(std::sqrt(x)), 1e-12);
+        EXPECT_NEAR(neumann::stat::regularized_gamma_q(1, x), std::exp(-x), 1e-12 * std::max(1.0, std::exp(-x) * 1e3));
+        EXPECT_NEAR(neumann::stat::regularized_gamma_p(0.5, x), std::erf(std::sqrt(x)), 1e-12);
         // Q(2, x) = (1 + x) e^-x.
-        EXPECT_NEAR(stat::regularized_gamma_q(2, x) / ((1 + x) * std::exp(-x)), 1.0, 1e-10);
+        EXPECT_NEAR(neumann::stat::regularized_gamma_q(2, x) / ((1 + x) * std::exp(-x)), 1.0, 1e-10);
     }
 }
 
 TEST(IncompleteGamma, TabulatedChi2Quantiles) {
     // Upper quantiles of the chi-square distribution (standard statistical tables).
-    EXPECT_NEAR(stat::chi2_survival(23.209, 10), 0.01, 1e-5);
-    EXPECT_NEAR(stat::chi2_survival(3.841, 1), 0.05, 1e-4);
-    EXPECT_NEAR(stat::chi2_survival(135.807, 100), 0.01, 1e-4);
-    EXPECT_NEAR(stat::chi2_survival(124.342, 100), 0.05, 1e-4);
-    EXPECT_NEAR(stat::chi2_survival(2.0, 2), std::exp(-1.0), 1e-12);
+    EXPECT_NEAR(neumann::stat::chi2_survival(23.209, 10), 0.01, 1e-5);
+    EXPECT_NEAR(neumann::stat::chi2_survival(3.841, 1), 0.05, 1e-4);
+    EXPECT_NEAR(neumann::stat::chi2_survival(135.807, 100), 0.01, 1e-4);
+    EXPECT_NEAR(neumann::stat::chi2_survival(124.342, 100), 0.05, 1e-4);
+    EXPECT_NEAR(neumann::stat::chi2_survival(2.0, 2), std::exp(-1.0), 1e-12);
 }
 
 TEST(Holm, StepDown) {
     // m = 4 at alpha 0.05: thresholds 0.0125, 0.0167, 0.025, 0.05 for the sorted p-values.
-    std::vector<bool> r = stat::holm_bonferroni({0.01, 0.04, 0.03, 0.005}, 0.05);
+    std::vector<bool> r = neumann::stat::holm_bonferroni({0.01, 0.04, 0.03, 0.005}, 0.05);
     EXPECT_TRUE(r[3]);
     EXPECT_TRUE(r[0]);
     EXPECT_FALSE(r[2]);  // 0.03 > 0.025 stops the procedure
     EXPECT_FALSE(r[1]);
-    EXPECT_TRUE(stat::holm_accepts_all({0.5, 0.2, 0.02}, 0.05));
-    EXPECT_FALSE(stat::holm_accepts_all({0.5, 0.2, 0.01}, 0.05));
-    EXPECT_FALSE(stat::holm_accepts_all({0.5, std::nan("")}, 0.05));
+    EXPECT_TRUE(neumann::stat::holm_accepts_all({0.5, 0.2, 0.02}, 0.05));
+    EXPECT_FALSE(neumann::stat::holm_accepts_all({0.5, 0.2, 0.01}, 0.05));
+    EXPECT_FALSE(neumann::stat::holm_accepts_all({0.5, std::nan("")}, 0.05));
 }
 
 namespace {

@@ -96,7 +96,7 @@ void fire(Pcg32& rng, bool sphere, Counts& c) {
 }  // namespace
 
 TEST(SelfIntersection, SpawnedRaysNeverHitTheSurfaceTheyLeave) {
-    Pcg32 rng = Pcg32::stream(stat::test_seed(0x5e1f), 0);
+    Pcg32 rng = Pcg32::stream(neumann::stat::test_seed(0x5e1f), 0);
     Counts tri, sph;
     for (int i = 0; i < k_points; ++i) fire(rng, i % 2 == 1, i % 2 ? sph : tri);
     EXPECT_EQ(tri.points, k_points / 2);

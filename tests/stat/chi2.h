@@ -514,7 +514,9 @@ class Chi2Family {
 }  // namespace neumann::stat
 
 namespace neumann {
-// The helpers are used unqualified in tests that say `using namespace neumann`.
+// The helpers are used unqualified in tests that say `using namespace neumann`. Outside namespace
+// neumann write neumann::stat::, not stat::, which is ambiguous with POSIX's struct ::stat there
+// (clang rejects it, GCC does not).
 using stat::Chi2Family;
 using stat::Chi2GridOptions;
 using stat::Chi2Options;
