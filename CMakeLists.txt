@@ -23,6 +23,13 @@ endif()
 include(cmake/warnings.cmake)
 include(cmake/sanitizers.cmake)
 
+# --fp-traps unmasks FE_INVALID, FE_DIVBYZERO and FE_OVERFLOW, which is sound only if the compiler
+# raises no exception the source does not. GCC's default (-ftrapping-math) promises that; clang's
+# default does not (it divides in unused vector lanes and turns quiet compares into signalling ones).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-ffp-exception-behavior=maytrap)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR REQUIRED)
