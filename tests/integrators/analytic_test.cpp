@@ -2,6 +2,7 @@
 // emitting box (depth-truncated Neumann series), a diffuse plane under a point light and under a
 // large rectangular emitter, and an emitter seen directly.
 #include "render_helpers.h"
+#include "stat/ggx_reference.h"
 
 using namespace neumann;
 using namespace neumann::test;
@@ -60,29 +61,20 @@ TEST(Furnace, SmoothGlassAndMirrorAreLossless) {
 TEST(Furnace, RoughConductorMatchesItsDirectionalAlbedo) {
     // F = 1 rough conductor: a convex sphere under a uniform environment shows exactly the BSDF's
     // directional albedo at each pixel (single scattering loses energy at high roughness, so the
-    // expected value is the albedo computed here by independent quadrature of eval(), not 1).
-    const float alpha = 0.3f;
-    RoughConductor rc{.alpha = alpha, .eta = Spectrum(1.0f), .k = Spectrum(0.0f), .use_fresnel = false, .reflectance = Spectrum(1.0f)};
+    // expected value is not 1). The albedo comes from the textbook GGX model (Walter et al. 2007
+    // D, Heitz 2014 height-correlated G2) by the double-precision quadrature of stat/ggx_reference.h,
+    // which calls no project code: an error in our D, G2 or Jacobian moves only the rendered side.
     auto scene = scene_from_json(furnace_scene(R"({"type": "conductor", "roughness": 0.3, "reflectance": 1})", 33));
     ASSERT_TRUE(scene);
     // The centre pixel sees the sphere at normal incidence; average the albedo over a small disc.
     auto centre = [](int x, int y) { return std::abs(x - 16) <= 1 && std::abs(y - 16) <= 1; };
     Estimate e = region_estimate(*scene, "path", 256, 16, 16, centre);
-    // Quadrature of eval over the hemisphere for wo close to the normal (midpoint rule, fine grid).
-    auto albedo = [&](Vec3f wo) {
-        const int nt = 400, np = 200;
-        double sum = 0;
-        for (int i = 0; i < nt; ++i)
-            for (int j = 0; j < np; ++j) {
-                float ct = (float(i) + 0.5f) / nt, phi = two_pi * (float(j) + 0.5f) / np;
-                Vec3f wi = spherical_direction(std::sqrt(1 - ct * ct), ct, phi);
-                sum += double(rc.eval(wo, wi, Transport::Radiance).r);  // includes |cos theta_i|
-            }
-        return sum * (1.0 / nt) * (two_pi / np);
-    };
-    // The 3x3 centre pixels see wo within ~1.5 degrees of the normal; the albedo is flat there.
-    double expected = albedo(Vec3f(0, 0, 1));
-    EXPECT_LT(expected, 1.0);
+    // The 3x3 centre pixels see wo within ~1.5 degrees of the normal, where E is flat (even in theta_o:
+    // E(cos 1.5 deg) is 3e-5 below E(1) at alpha 0.3, a hundredth of the largest SE the test accepts).
+    const double alpha = 0.3;  // "roughness" is GGX alpha (scene_loader)
+    const double expected = stat::ggx::albedo(1.0, alpha);
+    EXPECT_NEAR(stat::ggx::albedo(std::cos(1.5 * stat::ggx::pi / 180), alpha), expected, 1e-4);
+    EXPECT_LT(expected, 0.9);  // 0.877: visibly below 1, so a lossless result fails
     expect_agrees(e, expected, 0.004, "rough conductor");
 }
 

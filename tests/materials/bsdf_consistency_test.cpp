@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include "materials/bsdf_test_configs.h"
+#include "materials/microfacet.h"
 #include "math/warps.h"
+#include "stat/ggx_reference.h"
 
 using namespace neumann;
 using namespace neumann::test;
@@ -200,12 +202,140 @@ TEST(BsdfEnergy, AlbedoAtMostOne) {
     for (const NamedBsdf& nb : configs) {
         for (const Vec3f& wo : test_wos()) {
             AlbedoEstimate a = estimate_albedo(nb.bsdf, wo, Transport::Importance, 50000, seed++);
+            // One-sided: the albedo is not known here, only bounded (the two-sided checks against
+            // known values are the WhitePhong and GgxConductor tests below).
             for (int c = 0; c < 3; ++c)
                 EXPECT_LE(a.mean[c] - 3 * a.se[c], 1.0f) << nb.name << " wo " << str(wo) << " albedo " << a.mean[c] << " +- " << a.se[c];
-            for (int c = 0; c < 3; ++c)
-                EXPECT_LE(a.mean[c], 1.0f + 3 * a.se[c] + 1e-6f) << nb.name << " wo " << str(wo) << " albedo " << a.mean[c] << " +- " << a.se[c];
         }
     }
+}
+
+TEST(BsdfEnergy, WhitePhongAtNormalIncidenceReflectsEverything) {
+    // eval = (kd / pi + ks (n + 2) / (2 pi) cos^n(alpha)) cos(theta_i) (phong.h). At normal incidence
+    // the mirror direction is the normal, alpha = theta_i, and the specular lobe integrates to
+    // ks (n + 2) / (2 pi) * 2 pi int_0^1 mu^(n + 1) dmu = ks for every n; the diffuse lobe gives kd.
+    // So kd + ks = 1 gives albedo exactly 1. The (n + 1) / (2 pi) normalisation (which is the
+    // sampling pdf's) would give (n + 1) / (n + 2) instead; both checks below tell them apart.
+    struct Config {
+        float kd, ks, n;
+    };
+    const std::vector<Config> configs = {{0, 1, 0},   {0, 1, 1},     {0, 1, 5},      {0, 1, 20}, {0, 1, 200},
+                                         {0, 1, 1000}, {0.5f, 0.5f, 1}, {0.3f, 0.7f, 50}};
+    uint64_t seed = 900;
+    for (const Config& cf : configs) {
+        const Phong ph{.kd = Spectrum(cf.kd), .ks = Spectrum(cf.ks), .exponent = cf.n};
+        const Bsdf b = ph;
+        const std::string name = "phong kd " + std::to_string(cf.kd) + " ks " + std::to_string(cf.ks) + " n " + std::to_string(int(cf.n));
+        // (a) eval alone: at normal incidence it depends on theta_i only, so the albedo is the 1-D
+        // integral 2 pi int_0^1 eval(mu) dmu, done by adaptive Gauss-Legendre in double.
+        auto f = [&](double mu) {
+            const float m = float(mu);
+            return double(ph.eval(Vec3f(0, 0, 1), Vec3f(safe_sqrt(1 - m * m), 0, m), Transport::Radiance).r);
+        };
+        const double quad = 2 * stat::ggx::pi * stat::detail::adaptive_1d(f, 0, 1, stat::detail::gauss_1d(f, 0, 1), 30, 1e-9, 1e-9);
+        EXPECT_NEAR(quad, 1.0, 2e-5) << name << ": quadrature of eval at normal incidence";
+        // (b) sample(): its weights eval / pdf average to the albedo if pdf is the density of sample().
+        for (const Vec3f& wo : {Vec3f(0, 0, 1), Vec3f(0, 0, -1)}) {
+            const AlbedoEstimate a = estimate_albedo(b, wo, Transport::Radiance, 200000, seed++);
+            const double tol = 4 * double(a.se.r) + 1e-5;
+            EXPECT_NEAR(a.mean.r, 1.0, tol) << name << " wo " << str(wo) << ": sampled albedo " << a.mean.r << " +- " << a.se.r;
+            // The test has the power to reject the (n + 1) / (2 pi) normalisation of the lobe.
+            if (cf.kd == 0) {
+                EXPECT_GT(1.0 / (cf.n + 2), tol) << name;
+            }
+        }
+    }
+}
+
+TEST(GgxReference, NormalisationsAndClosedForm) {
+    // The independent quadrature of stat/ggx_reference.h reproduces what the textbook model must
+    // satisfy, so a disagreement in the next test is the project's, not the reference's.
+    namespace g = stat::ggx;
+    for (double alpha : {0.01, 0.05, 0.3, 0.8, 1.0}) {
+        EXPECT_NEAR(g::integrate_half_vectors(alpha, [&](double, double, double z) { return g::D(z, alpha) * z; }), 1.0, 1e-9)
+            << "int D cos dw, alpha " << alpha;
+        for (double mu : {1.0, 0.6, 0.25, 0.08}) {
+            const double sx = std::sqrt(1 - mu * mu);
+            const double visible = g::integrate_half_vectors(alpha, [&](double x, double, double z) {
+                const double d = sx * x + mu * z;
+                return d > 0 ? g::G1(mu, alpha) * d * g::D(z, alpha) : 0.0;
+            });
+            EXPECT_NEAR(visible, mu, 1e-7) << "visible normals, alpha " << alpha << " mu " << mu;
+            const double e = g::albedo(mu, alpha);
+            EXPECT_GT(e, 0.3);
+            EXPECT_LE(e, 1.0);
+            if (mu == 0.08) {  // the hardest case: the lobe meets the horizon
+                EXPECT_NEAR(g::albedo(mu, alpha, g::G2Form::HeightCorrelated, 512, 256), e, 2e-5) << "converged, alpha " << alpha;
+            }
+        }
+    }
+    // alpha = 1: D = 1 / pi, and at normal incidence G2 = 2 cos_i / (1 + cos_i), so
+    // E = (1 / 2) int_0^1 2 mu / (1 + mu) dmu = 1 - ln 2.
+    EXPECT_NEAR(g::albedo(1.0, 1.0), 1 - std::log(2.0), 1e-7);
+    EXPECT_GT(g::albedo(1.0, 0.01), 0.9999);  // a smooth surface loses nothing at normal incidence
+
+    // The project's D and Lambda are those formulas (float tolerance).
+    Pcg32 rng = Pcg32::stream(test_seed(7), 0);
+    for (float alpha : {0.05f, 0.3f, 0.8f}) {
+        const Ggx ggx{alpha};
+        for (int i = 0; i < 200; ++i) {
+            const float z = 0.02f + 0.98f * rng.next_float(), phi = two_pi * rng.next_float();
+            const Vec3f w = spherical_direction(safe_sqrt(1 - z * z), z, phi);
+            EXPECT_NEAR(ggx.D(w), g::D(double(w.z), alpha), 2e-5 * g::D(double(w.z), alpha)) << "alpha " << alpha << " z " << z;
+            EXPECT_NEAR(ggx.lambda(w), g::lambda(double(w.z), alpha), 2e-5 * (1 + g::lambda(double(w.z), alpha))) << "alpha " << alpha;
+        }
+    }
+}
+
+TEST(BsdfEnergy, GgxConductorAlbedoMatchesIndependentQuadrature) {
+    // An F = 1 rough conductor reflects E(mu) = int D G2 / (4 cos_o cos_i) cos_i dwi (Walter et al.
+    // 2007 with Heitz's height-correlated G2, what microfacet.h implements). The Monte Carlo albedo
+    // of sample() (weights eval / pdf) must match the independent double-precision quadrature of
+    // stat/ggx_reference.h, to z = 4 standard errors (32 comparisons: ~0.2% false alarms per seed).
+    // D cancels from those weights (eval and pdf both carry it), so eval's own integral is also
+    // compared, by the reference's rule on the same nodes: there the two integrands differ only by
+    // float rounding unless eval's D, G2 or Jacobian differ from the textbook ones.
+    namespace g = stat::ggx;
+    const double z = 4;
+    uint64_t seed = 950;
+    int rejects_separable = 0, separable_distinct = 0;
+    for (float alpha : {0.05f, 0.3f, 0.8f, 1.0f}) {
+        const RoughConductor rc{.alpha = alpha, .use_fresnel = false, .reflectance = Spectrum(1.f)};
+        const Bsdf b = rc;
+        for (double mu : {1.0, 0.6, 0.25, 0.08}) {
+            const double expected = g::albedo(mu, alpha), separable = g::albedo(mu, alpha, g::G2Form::Separable);
+            const Vec3f w(float(std::sqrt(1 - mu * mu)), 0, float(mu));
+            // int eval dwi = int eval(wo, wi(h)) 4 (wo.h) dwh on the reference's nodes (coarser grid:
+            // the quadrature error is common to both sides).
+            const double eval_quad = g::integrate_half_vectors(
+                alpha,
+                [&](double hx, double hy, double hz) {
+                    const double o_dot_h = double(w.x) * hx + double(w.z) * hz;
+                    const Vec3f wi(float(2 * o_dot_h * hx - w.x), float(2 * o_dot_h * hy), float(2 * o_dot_h * hz - w.z));
+                    if (o_dot_h <= 0 || wi.z <= 0) return 0.0;
+                    return double(rc.eval(w, wi, Transport::Radiance).r) * 4 * o_dot_h;
+                },
+                128, 64);
+            const double ref_coarse = g::albedo(mu, alpha, g::G2Form::HeightCorrelated, 128, 64);
+            EXPECT_NEAR(eval_quad, ref_coarse, 5e-5) << "quadrature of eval, alpha " << alpha << " mu " << mu;
+            for (const Vec3f& wo : {w, -w}) {
+                const AlbedoEstimate a = estimate_albedo(b, wo, Transport::Radiance, 200000, seed++);
+                const std::string where = "alpha " + std::to_string(alpha) + " mu " + std::to_string(mu) + " wo " + str(wo);
+                ASSERT_LT(a.se.r, 2e-3f) << where;  // small enough to see a 1% error
+                // Float directions and weights: 1e-5 absolute slack on top of the statistics.
+                EXPECT_NEAR(a.mean.r, expected, z * a.se.r + 1e-5) << where << ": sampled " << a.mean.r << " +- " << a.se.r
+                                                                  << ", quadrature " << expected;
+                // Negative control: where the separable G2 gives a visibly different albedo, the
+                // same comparison rejects it.
+                if (std::abs(separable - expected) > 0.01) {
+                    ++separable_distinct;
+                    if (std::abs(a.mean.r - separable) > z * a.se.r + 1e-5) ++rejects_separable;
+                }
+            }
+        }
+    }
+    EXPECT_GE(separable_distinct, 8);
+    EXPECT_EQ(rejects_separable, separable_distinct);
 }
 
 TEST(BsdfEnergy, LosslessBsdfsConserveEnergy) {

@@ -1,8 +1,10 @@
 // Camera conventions and the importance functions light tracing relies on.
 #include <gtest/gtest.h>
 
+#include "math/frame.h"
 #include "math/rng.h"
 #include "scene/camera.h"
+#include "stat/seed.h"
 
 using namespace neumann;
 
@@ -62,22 +64,81 @@ TEST(Camera, ThinLensFocusesOnItsFocusPlane) {
     }
 }
 
-TEST(Camera, ImportanceIntegratesToOneOverTheFilm) {
-    // Integral of We * cos over the directions of the image = 1 / lens area for a pinhole
-    // (pbrt-v3 eq. 16.1 normalisation); Monte Carlo with directions from pdf_We.
-    Camera cam(desc());
-    Pcg32 rng(5, 6);
-    double sum = 0;
-    const int n = 20000;
+namespace {
+struct McEstimate {
+    double mean = 0, se = 0;
+};
+/// Monte Carlo estimate of the integral of f(p_lens, dir) over lens points p_lens (uniform on the
+/// disk of radius lens_radius around the camera, perpendicular to its axis; the lens centre for
+/// 0) and directions dir (uniform in the cone of half-angle acos(cos_max) around the axis), with
+/// the test's own densities 1 / (pi r^2) and 1 / (2 pi (1 - cos_max)). Nothing from the camera's
+/// sampling code is used.
+template <class F>
+McEstimate integrate_lens_and_cone(const Camera& cam, float lens_radius, double cos_max, int n, uint64_t seed, const F& f) {
+    const Frame axis(cam.forward());
+    const double cone_pdf = 1 / (2 * pi * (1 - cos_max));
+    const double lens_area = lens_radius > 0 ? pi * double(lens_radius) * lens_radius : 1;
+    Pcg32 rng = Pcg32::stream(stat::test_seed(seed), 17);
+    double sum = 0, sum2 = 0;
     for (int i = 0; i < n; ++i) {
-        Ray r = cam.generate_ray({rng.next_float() * 64, rng.next_float() * 32}, {0.5f, 0.5f});
-        float pdf_pos, pdf_dir;
-        cam.pdf_We(r.d, pdf_pos, pdf_dir);
-        ASSERT_GT(pdf_dir, 0);
-        float cos_theta = dot(r.d, cam.forward());
-        sum += double(cam.We(r.o, r.d).r) * cos_theta / pdf_dir;
+        const double r = lens_radius * std::sqrt(double(rng.next_float())), a = 2 * pi * double(rng.next_float());
+        const Vec3f p_lens = cam.position() + axis.to_world(Vec3f(float(r * std::cos(a)), float(r * std::sin(a)), 0));
+        const double ct = 1 - double(rng.next_float()) * (1 - cos_max), st = std::sqrt(std::max(0.0, 1 - ct * ct));
+        const double phi = 2 * pi * double(rng.next_float());
+        const Vec3f dir = normalize(axis.to_world(Vec3f(float(st * std::cos(phi)), float(st * std::sin(phi)), float(ct))));
+        const double v = f(p_lens, dir) * lens_area / cone_pdf;
+        sum += v;
+        sum2 += v * v;
     }
-    EXPECT_NEAR(sum / n, 1.0, 1e-3);
+    McEstimate e;
+    e.mean = sum / n;
+    e.se = std::sqrt(std::max(0.0, sum2 / n - e.mean * e.mean) / n);
+    return e;
+}
+}  // namespace
+
+TEST(Camera, ImportanceIntegratesToOneOverTheFilm) {
+    // pbrt-v3 eq. 16.1 normalisation: int_lens int_S2 We(p, w) |cos theta| dw dA(p) = 1, with
+    // A_lens = 1 by convention for a pinhole. The directions come from the test's own density,
+    // uniform in a 60-degree cone about the view axis that contains the whole film (its corners are
+    // at 52.2 degrees, 53.6 seen from the rim of the 0.2 lens), not from pdf_We: the terms are
+    // We cos / p_cone, which average to 1 only if We carries the right 1 / (A_film A_lens).
+    const double cos_max = 0.5, z = 4;
+    const int n = 400000;
+    // Film area on the plane at distance 1: fov 60 across the height, aspect 2.
+    const double half_h = std::tan(pi / 6), film_area = (2 * half_h) * (2 * 2 * half_h);
+    for (float aperture : {0.0f, 0.2f}) {
+        Camera cam(desc(aperture));
+        const std::string what = aperture > 0 ? "thin lens" : "pinhole";
+        auto We_cos = [&](double scale) {
+            return [&cam, scale](const Vec3f& p, const Vec3f& d) {
+                return scale * double(cam.We(p, d).r) * double(dot(d, cam.forward()));
+            };
+        };
+        const McEstimate e = integrate_lens_and_cone(cam, aperture, cos_max, n, 41, We_cos(1.0));
+        EXPECT_LT(e.se, 0.003) << what;
+        EXPECT_NEAR(e.mean, 1.0, z * e.se) << what << ": int We cos = " << e.mean << " +- " << e.se;
+        // Negative controls: We normalised by a wrong film area is rejected by the same test, for an
+        // area 2% too large and for the square of the shorter side (the fov's side).
+        for (double wrong_area : {1.02 * film_area, (2 * half_h) * (2 * half_h)}) {
+            const McEstimate w = integrate_lens_and_cone(cam, aperture, cos_max, n, 41, We_cos(film_area / wrong_area));
+            EXPECT_GT(std::abs(w.mean - 1.0), z * w.se) << what << ": film area " << wrong_area << " not rejected, " << w.mean;
+        }
+        if (aperture == 0) {
+            // pdf_We's direction density is normalised over the sphere, and for a pinhole (A_lens = 1) it
+            // is We cos pointwise (pbrt-v3 16.1.1).
+            int mismatches = 0;
+            const McEstimate p = integrate_lens_and_cone(cam, 0, cos_max, n, 43, [&](const Vec3f&, const Vec3f& d) {
+                float pdf_pos, pdf_dir;
+                cam.pdf_We(d, pdf_pos, pdf_dir);
+                const double we_cos = double(cam.We(cam.position(), d).r) * double(dot(d, cam.forward()));
+                if (std::abs(pdf_dir - we_cos) > 1e-5 * we_cos) ++mismatches;
+                return double(pdf_dir);
+            });
+            EXPECT_NEAR(p.mean, 1.0, z * p.se) << "int pdf_dir dw = " << p.mean << " +- " << p.se;
+            EXPECT_EQ(mismatches, 0) << "pdf_We's direction density differs from We cos";
+        }
+    }
 }
 
 TEST(Camera, SampleWiMatchesWeAndLandsOnTheRightPixel) {
