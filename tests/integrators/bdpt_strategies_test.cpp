@@ -71,7 +71,7 @@ Runs render_runs(const BdptIntegrator& bdpt, const Scene& scene, int spp) {
         RenderOptions opt;
         opt.spp = spp;
         opt.max_depth = kDepth;
-        opt.seed = stat::test_seed(900) + uint64_t(k);
+        opt.seed = neumann::stat::test_seed(900) + uint64_t(k);
         std::vector<StrategyImage> st;
         RenderResult r = bdpt.render_with_strategies(scene, opt, st);
         EXPECT_EQ(r.invalid_samples, 0u);
