@@ -52,6 +52,20 @@ extern "C" void on_sigint(int) {
     if (now - g_first_sigint_ns.load() > 500000000) std::_Exit(130);
 }
 
+/// A finite number > 0, or `what` and the value given.
+CLI::Validator positive_number(const std::string& what, const std::string& description) {
+    return CLI::Validator(
+        [what](const std::string& v) -> std::string {
+            try {
+                size_t end = 0;
+                const double t = std::stod(v, &end);
+                if (end == v.size() && t > 0 && std::isfinite(t)) return {};
+            } catch (const std::exception&) {}
+            return what + ", got '" + v + "'";
+        },
+        description);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -69,16 +83,10 @@ int main(int argc, char** argv) {
     render->add_option("--integrator", args.integrator, "Integrator: path, light, bdpt, ao, normals, albedo");
     render->add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
     render->add_option("--time", args.time_s, "Time budget in seconds of rendering (whole passes; loading not counted)")
-        ->check(CLI::Validator(
-            [](const std::string& v) -> std::string {
-                try {
-                    size_t end = 0;
-                    const double t = std::stod(v, &end);
-                    if (end == v.size() && t > 0 && std::isfinite(t)) return {};
-                } catch (const std::exception&) {}
-                return "--time must be a number of seconds > 0, got '" + v + "'";
-            },
-            "SECONDS > 0"));
+        ->check(positive_number("--time must be a number of seconds > 0", "SECONDS > 0"));
+    render->add_option("--clamp", args.clamp,
+                       "Biased firefly clamp: scale every sample and splat whose largest RGB component exceeds L down to L")
+        ->check(positive_number("--clamp must be a radiance > 0", "L > 0"));
     render->add_option("--threads", args.threads, "Worker threads (0 = all cores)")->check(CLI::Range(0, 4096));
     render->add_option("--seed", args.seed, "Random seed");
     render->add_option("--max-depth", args.max_depth, "Maximum number of scattering events")->check(CLI::Range(0, 1 << 16));

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -143,6 +144,11 @@ int run_render(const RenderArgs& args) {
     opt.time_budget_s = args.time_s.value_or(0);
     opt.spp = args.spp.value_or(args.time_s ? 0 : s.spp);
     opt.cancel = args.cancel;
+    opt.clamp = float(args.clamp.value_or(0));
+    if (args.clamp && !(opt.clamp > 0 && std::isfinite(opt.clamp))) {
+        print_error("--clamp must be a radiance > 0 within the float range, got " + std::to_string(*args.clamp));
+        return 2;
+    }
     if (args.write_strategies) {
         if (s.integrator != "bdpt") { print_error("--write-strategies needs --integrator bdpt"); return 2; }
         std::error_code ec;

@@ -14,7 +14,7 @@ struct RenderArgs {
     std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies;
     std::optional<int> spp, threads, max_depth;
     std::optional<uint64_t> seed;
-    std::optional<double> time_s;
+    std::optional<double> time_s, clamp;
     bool quiet = false;
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
     std::atomic<bool>* rendering = nullptr;      // set once loading is over and rendering begins

@@ -1,12 +1,23 @@
 // The film: per-pixel weighted sums of camera-path estimates, plus a splat buffer for
 // contributions that land on arbitrary pixels (light tracing, BDPT t = 1, VCM).
 #pragma once
+#include <algorithm>
 #include <memory>
 #include <vector>
 #include "film/image.h"
 #include "math/vec.h"
 
 namespace neumann {
+
+/// v scaled so that its largest component is at most limit (limit <= 0: unchanged). The firefly
+/// clamp of pbrt-v4's film (maxcomponentvalue): it keeps the hue and is biased.
+inline Spectrum clamp_max_component(const Spectrum& v, float limit) {
+    const float m = v.max_component();
+    if (!(limit > 0) || !(m > limit)) return v;
+    const float s = limit / m;
+    // min: the rounding of c * s must not lift a component past the limit.
+    return {std::min(v.r * s, limit), std::min(v.g * s, limit), std::min(v.b * s, limit)};
+}
 
 class Film {
   public:

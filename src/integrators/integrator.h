@@ -28,6 +28,8 @@ struct RenderOptions {
     int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
     std::string write_strategies_dir;  // bdpt: also write each (s, t) strategy's image here ("" = no)
+    float clamp = 0;              // > 0: every camera-path sample and image splat whose largest RGB
+                                  // component exceeds it is scaled down to it (biased; 0 = off)
 };
 
 struct RenderResult {

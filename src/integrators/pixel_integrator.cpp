@@ -91,7 +91,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
             const int x1 = std::min(x0 + tile, width), y1 = std::min(y0 + tile, height);
             SplatRecorder& rec = splats[size_t(t)];
-            rec.begin(width, height, (x1 - x0) * (y1 - y0), n);
+            rec.begin(width, height, (x1 - x0) * (y1 - y0), n, options.clamp);
             film.save_rect(x0, y0, x1, y1);
             touched[size_t(t)] = 1;
             Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
@@ -106,6 +106,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                         sampler.start_pixel_sample(x, y, s);
                         Spectrum L = sample_pixel(x, y, s, sampler, ctx);
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
+                        L = clamp_max_component(L, options.clamp);  // splats: clamped by the recorder
                         film.add_sample(x, y, L);
                     }
                 }

@@ -13,11 +13,13 @@ namespace neumann {
 
 class SplatRecorder {
   public:
-    /// Starts recording a tile of `pixels` pixels with `samples` samples each, for films of this size.
-    void begin(int width, int height, int pixels, int samples) {
+    /// Starts recording a tile of `pixels` pixels with `samples` samples each, for films of this
+    /// size; splats on the image (target 0) are clamped to `clamp` (clamp_max_component; 0 = off).
+    void begin(int width, int height, int pixels, int samples, float clamp = 0) {
         width_ = width;
         height_ = height;
         samples_ = samples;
+        clamp_ = clamp;
         entries_.clear();
         starts_.clear();
         starts_.reserve(size_t(pixels) * size_t(samples) + 1);
@@ -26,11 +28,13 @@ class SplatRecorder {
     void next_sample() { starts_.push_back(uint32_t(entries_.size())); }
     /// A contribution at a raster position on film `target` (0 = the image; others are extra films
     /// an integrator registers, such as BDPT's per-strategy images). Dropped outside the film.
+    /// The clamp applies to the image only: the strategy images show what each strategy gave.
     void add(Vec2f raster, const Spectrum& v, uint32_t target = 0) {
         if (!(raster.x >= 0) || !(raster.y >= 0)) return;  // also rejects NaN
         const int x = int(raster.x), y = int(raster.y);
         if (x >= width_ || y >= height_) return;
-        entries_.push_back({target, uint32_t(y) * uint32_t(width_) + uint32_t(x), {v.r, v.g, v.b}});
+        const Spectrum c = target == 0 ? clamp_max_component(v, clamp_) : v;
+        entries_.push_back({target, uint32_t(y) * uint32_t(width_) + uint32_t(x), {c.r, c.g, c.b}});
     }
     void finish() { starts_.push_back(uint32_t(entries_.size())); }
 
@@ -60,6 +64,7 @@ class SplatRecorder {
         float v[3];
     };
     int width_ = 0, height_ = 0, samples_ = 0;
+    float clamp_ = 0;
     std::vector<Entry> entries_;
     std::vector<uint32_t> starts_;  // per (pixel, sample), then one past the end
 };

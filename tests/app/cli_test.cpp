@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -305,4 +306,26 @@ TEST(Cli, DegenerateAndCoincidentTrianglesAreReportedAndSkipped) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("warning: 10 of 100010 triangles are degenerate"), std::string::npos) << r.err;
     EXPECT_NE(slurp(stats).find("\"skipped_triangles\": 10,"), std::string::npos) << slurp(stats);
+}
+
+TEST(Cli, ClampMustBePositiveAndBoundsPathTracedPixels) {
+    for (const char* v : {"-1", "0", "nan", "abc", "1e-60"}) {
+        CliRun r = run("render " + scenes + "/cornell-box.json --clamp " + std::string(v) + " -q");
+        EXPECT_EQ(r.code, 2) << v;
+        EXPECT_NE(r.err.find("--clamp must be a radiance > 0"), std::string::npos) << r.err;
+    }
+    // The Cornell box's ceiling light is seen directly (radiance far above 2).
+    fs::path out = scratch("clamped.pfm");
+    ASSERT_EQ(run("render " + scenes + "/cornell-box.json -o " + out.string() + " --spp 2 --resolution 24x24 -q").code, 0);
+    neumann::Diagnostics diag;
+    auto free = neumann::read_image(out.string(), diag);
+    ASSERT_TRUE(free) << diag.to_string();
+    float free_max = 0;
+    for (const auto& p : free->pixels) free_max = std::max(free_max, p.max_component());
+    EXPECT_GT(free_max, 2.0f);
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --spp 2 --resolution 24x24 --clamp 2 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto clamped = neumann::read_image(out.string(), diag);
+    ASSERT_TRUE(clamped) << diag.to_string();
+    for (const auto& p : clamped->pixels) ASSERT_LE(p.max_component(), 2.0f);
 }

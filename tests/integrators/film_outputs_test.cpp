@@ -1,0 +1,103 @@
+// What the render driver adds to every integrator's image: the firefly clamp, crop windows and the
+// per-pixel layers of the EXR (alpha, albedo, normal, depth, variance).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "film/film.h"
+#include "integrators/render_helpers.h"
+#include "integrators/splat_recorder.h"
+
+using namespace neumann;
+using namespace neumann::test;
+
+namespace {
+
+// A diffuse floor seen from above with a tiny, very bright sphere emitter just over it: the
+// emitter and the floor under it give samples far above any reasonable clamp.
+const char* bright_emitter_scene = R"({
+  "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 40, "resolution": [32, 32]},
+  "sampler": {"type": "independent"},
+  "materials": {"grey": {"type": "diffuse", "albedo": 0.5}},
+  "shapes": [
+    {"type": "quad", "vertices": [[-2, -2, 0], [2, -2, 0], [2, 2, 0], [-2, 2, 0]], "material": "grey"},
+    {"type": "sphere", "center": [0.3, 0.2, 0.08], "radius": 0.03, "material": "grey", "emission": 20000}
+  ]
+})";
+
+RenderResult render_with(const Scene& scene, const std::string& integrator, const RenderOptions& opt) {
+    auto integ = make_integrator(integrator);
+    EXPECT_TRUE(integ != nullptr) << integrator;
+    return integ->render(scene, opt);
+}
+
+float max_component(const Image& img) {
+    float m = 0;
+    for (const Spectrum& p : img.pixels) m = std::max(m, p.max_component());
+    return m;
+}
+
+double total(const Image& img) {
+    double s = 0;
+    for (const Spectrum& p : img.pixels) s += double(p.r) + p.g + p.b;
+    return s;
+}
+
+}  // namespace
+
+TEST(Clamp, ScalesDownToTheLimitKeepingTheHue) {
+    const Spectrum c = clamp_max_component({8, 4, 1}, 2);
+    EXPECT_EQ(c.r, 2.0f);
+    EXPECT_FLOAT_EQ(c.g, 1.0f);
+    EXPECT_FLOAT_EQ(c.b, 0.25f);
+    const Spectrum same = clamp_max_component({0.5f, 3, 1}, 0);  // 0 = off
+    EXPECT_EQ(same.g, 3.0f);
+    EXPECT_EQ(clamp_max_component({1, 1, 1}, 2).r, 1.0f);  // below the limit: unchanged
+}
+
+TEST(Clamp, PathTracedPixelsStayAtOrBelowTheLimit) {
+    auto scene = scene_from_json(bright_emitter_scene);
+    ASSERT_TRUE(scene);
+    RenderOptions opt;
+    opt.spp = 4;
+    opt.max_depth = 3;
+    const float limit = 4;
+    const RenderResult free = render_with(*scene, "path", opt);
+    EXPECT_GT(max_component(free.image), 10 * limit) << "the scene must have samples above the limit";
+    opt.clamp = limit;
+    const RenderResult clamped = render_with(*scene, "path", opt);
+    EXPECT_LE(max_component(clamped.image), limit);
+    EXPECT_GT(max_component(clamped.image), 0.5f * limit);
+}
+
+TEST(Clamp, LightPathSplatsAreClampedOneByOne) {
+    // A splat is clamped, not a pixel: several light paths may land on one pixel, so light tracing
+    // and BDPT pixels can still exceed the limit; what must hold is that each splat is at most it.
+    SplatRecorder rec;
+    rec.begin(4, 4, 1, 1, 2.0f);
+    rec.next_sample();
+    rec.add({1.5f, 1.5f}, {10, 5, 1});
+    rec.add({1.5f, 1.5f}, {10, 5, 1}, 1);  // a strategy image: not clamped
+    rec.finish();
+    Film image(4, 4), strategy(4, 4);
+    Film* films[] = {&image, &strategy};
+    rec.apply_sample(0, films, 2);
+    EXPECT_EQ(image.develop().at(1, 1).r, 2.0f);
+    EXPECT_FLOAT_EQ(image.develop().at(1, 1).g, 1.0f);
+    EXPECT_EQ(strategy.develop().at(1, 1).r, 10.0f);
+
+    // End to end: the clamp takes energy out of the fireflies of light tracing and BDPT.
+    auto scene = scene_from_json(bright_emitter_scene);
+    ASSERT_TRUE(scene);
+    for (const char* integrator : {"light", "bdpt"}) {
+        RenderOptions opt;
+        opt.spp = 4;
+        opt.max_depth = 3;
+        const RenderResult free = render_with(*scene, integrator, opt);
+        opt.clamp = 4;
+        const RenderResult clamped = render_with(*scene, integrator, opt);
+        EXPECT_LT(max_component(clamped.image), 0.5f * max_component(free.image)) << integrator;
+        EXPECT_LT(total(clamped.image), 0.9 * total(free.image)) << integrator;
+    }
+}
