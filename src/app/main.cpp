@@ -91,6 +91,8 @@ int main(int argc, char** argv) {
     render->add_option("--seed", args.seed, "Random seed");
     render->add_option("--max-depth", args.max_depth, "Maximum number of scattering events")->check(CLI::Range(0, 1 << 16));
     render->add_option("--resolution", args.resolution, "Image size WxH, e.g. 640x480");
+    render->add_option("--crop", args.crop,
+                       "Render only the window x0,y0,x1,y1 of the image (pixels, x1 and y1 excluded); the output is its size");
     render->add_option("--accel", args.accel, "Acceleration structure: bvh, bvh-sbvh, kdtree, embree, bruteforce");
     render->add_option("--sampler", args.sampler, "Sampler: independent, stratified, sobol");
     render->add_option("--stats", args.stats, "Write render statistics as JSON to this file");

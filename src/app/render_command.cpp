@@ -45,6 +45,12 @@ bool parse_resolution(const std::string& s, int& w, int& h) {
     return true;
 }
 
+/// "x0,y0,x1,y1" in pixels; the range is checked once the resolution is known.
+bool parse_crop(const std::string& s, CropWindow& c) {
+    char extra = 0;
+    return std::sscanf(s.c_str(), "%d,%d,%d,%d%c", &c.x0, &c.y0, &c.x1, &c.y1, &extra) == 4;
+}
+
 /// Fails early (before a long render) when the output cannot be created.
 bool check_writable(const std::string& path, std::string& error) {
     fs::path p(path);
@@ -89,6 +95,11 @@ int run_render(const RenderArgs& args) {
         print_error("--resolution must look like WIDTHxHEIGHT with both in [1, 16384], got '" + *args.resolution + "'");
         return 2;
     }
+    CropWindow crop;
+    if (args.crop && !parse_crop(*args.crop, crop)) {
+        print_error("--crop must look like x0,y0,x1,y1 (pixels, x1 and y1 excluded), got '" + *args.crop + "'");
+        return 2;
+    }
     SamplerKind sampler_kind{};
     if (args.sampler && !parse_sampler_kind(*args.sampler, sampler_kind)) {
         print_error("unknown --sampler '" + *args.sampler + "' (expected independent, stratified or sobol)");
@@ -130,6 +141,13 @@ int run_render(const RenderArgs& args) {
         d.height = height;
         scene->camera = Camera(d);
     }
+    const int full_w = scene->camera.width(), full_h = scene->camera.height();
+    if (args.crop && !(crop.x0 >= 0 && crop.y0 >= 0 && crop.x1 > crop.x0 && crop.y1 > crop.y0 && crop.x1 <= full_w &&
+                       crop.y1 <= full_h)) {
+        print_error(fmt::format("--crop {} is not a window of the {}x{} image (need 0 <= x0 < x1 <= {} and 0 <= y0 < y1 <= {})",
+                                *args.crop, full_w, full_h, full_w, full_h));
+        return 2;
+    }
     auto integrator = make_integrator(s.integrator);
     if (!integrator) {
         std::string names;
@@ -145,6 +163,7 @@ int run_render(const RenderArgs& args) {
     opt.spp = args.spp.value_or(args.time_s ? 0 : s.spp);
     opt.cancel = args.cancel;
     opt.clamp = float(args.clamp.value_or(0));
+    opt.crop = crop;
     if (args.clamp && !(opt.clamp > 0 && std::isfinite(opt.clamp))) {
         print_error("--clamp must be a radiance > 0 within the float range, got " + std::to_string(*args.clamp));
         return 2;
@@ -175,8 +194,17 @@ int run_render(const RenderArgs& args) {
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
     const Image out_image = ext == ".png" ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
-    if (!write_image(output, out_image, io_error)) { print_error(io_error); return 1; }
+    ImageWriteOptions write_options;
+    if (args.crop) {
+        // EXR keeps where the crop sits: its data window inside the full display window.
+        write_options.display_width = full_w;
+        write_options.display_height = full_h;
+        write_options.data_x = crop.x0;
+        write_options.data_y = crop.y0;
+    }
+    if (!write_image(output, out_image, io_error, write_options)) { print_error(io_error); return 1; }
 
+    const CropWindow window = render_window(crop, full_w, full_h);
     double sps = result.seconds > 0 ? double(result.samples) / result.seconds : 0;
     if (args.stats) {
         const double rps = result.seconds > 0 ? double(result.rays) / result.seconds : 0.0;
@@ -184,16 +212,17 @@ int run_render(const RenderArgs& args) {
             "{{\n  \"integrator\": \"{}\",\n  \"spp\": {},\n  \"seconds\": {:.6f},\n  \"threads\": {},\n"
             "  \"rays\": {},\n  \"samples\": {},\n  \"samples_per_second\": {:.3f},\n  \"rays_per_second\": {:.3f},\n"
             "  \"invalid_samples\": {},\n  \"resolution\": [{}, {}],\n  \"accel\": \"{}\",\n  \"accel_build_ms\": {:.3f},\n"
-            "  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n  \"output\": \"{}\"\n}}\n",
+            "  \"crop\": [{}, {}, {}, {}],\n  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n"
+            "  \"output\": \"{}\"\n}}\n",
             integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
             result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
-            scene->accel_build_ms, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
+            scene->accel_build_ms, window.x0, window.y0, window.x1, window.y1, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
             json::escape(output));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {
         std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s rendering after %s loading, %.2f Msamples/s, %.2f Mrays/s)\n",
-                     fs::absolute(output).string().c_str(), scene->camera.width(), scene->camera.height(),
+                     fs::absolute(output).string().c_str(), result.image.width, result.image.height,
                      integrator->name(), result.spp, format_duration(result.seconds).c_str(), format_duration(load_s).c_str(),
                      sps * 1e-6, result.seconds > 0 ? double(result.rays) / result.seconds * 1e-6 : 0.0);
         if (result.invalid_samples > 0)

@@ -380,7 +380,8 @@ std::vector<Film*> BdptIntegrator::extra_splat_films() const {
 
 RenderResult BdptIntegrator::render_with_strategies(const Scene& scene, const RenderOptions& options,
                                                     std::vector<StrategyImage>& strategies) const {
-    StrategyFilms films(scene.camera.width(), scene.camera.height(), std::max(0, options.max_depth));
+    const CropWindow window = render_window(options.crop, scene.camera.width(), scene.camera.height());
+    StrategyFilms films(window.width(), window.height(), std::max(0, options.max_depth));
     strategy_films_ = &films;
     RenderResult r = PixelIntegrator::render(scene, options);
     strategy_films_ = nullptr;
@@ -389,8 +390,10 @@ RenderResult BdptIntegrator::render_with_strategies(const Scene& scene, const Re
         StrategyImage si;
         si.s = films.s_of[i];
         si.t = films.t_of[i];
-        si.weighted = films.weighted[i]->develop(std::max(r.spp, 1));
-        si.unweighted = films.unweighted[i]->develop(std::max(r.spp, 1));
+        // t = 1 strategies splat light paths; the others record at their own pixel.
+        const double n = si.t == 1 ? light_splat_samples(scene, options, std::max(r.spp, 1)) : std::max(r.spp, 1);
+        si.weighted = films.weighted[i]->develop(n);
+        si.unweighted = films.unweighted[i]->develop(n);
         strategies.push_back(std::move(si));
     }
     return r;

@@ -1,6 +1,7 @@
 // The entry point every light-transport algorithm shares: render(scene, options) with a common
 // sample budget, time budget, cancellation, progress report and statistics.
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -19,6 +20,20 @@ struct RenderProgress {
     int spp_done = 0;
 };
 
+/// A window [x0, x1) x [y0, y1) of the image in pixels; an empty one means the whole image.
+struct CropWindow {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
+/// The pixels a render covers: the crop inside the image, or the whole image.
+inline CropWindow render_window(const CropWindow& crop, int width, int height) {
+    if (crop.empty()) return {0, 0, width, height};
+    return {std::max(crop.x0, 0), std::max(crop.y0, 0), std::min(crop.x1, width), std::min(crop.y1, height)};
+}
+
 struct RenderOptions {
     int spp = 16;                 // samples per pixel to reach (with a time budget: a cap, 0 = none)
     double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
@@ -30,10 +45,11 @@ struct RenderOptions {
     std::string write_strategies_dir;  // bdpt: also write each (s, t) strategy's image here ("" = no)
     float clamp = 0;              // > 0: every camera-path sample and image splat whose largest RGB
                                   // component exceeds it is scaled down to it (biased; 0 = off)
+    CropWindow crop;              // render only this window (the image is its size); empty = all
 };
 
 struct RenderResult {
-    Image image;                  // linear radiance
+    Image image;                  // linear radiance (of the crop window when there is one)
     int spp = 0;                  // samples per pixel completed
     double seconds = 0;           // wall time spent rendering
     uint64_t rays = 0;            // closest-hit and shadow rays traced

@@ -18,13 +18,25 @@ Spectrum PixelIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, Pixe
     return Li(ctx.scene, ray, sampler, ctx.options, ctx.counters);
 }
 
+double PixelIntegrator::light_splat_samples(const Scene& scene, const RenderOptions& options, int spp) {
+    // Light paths start from the window's sample slots only, and splats from all of them may land
+    // anywhere: a crop traces window/image as many, so each counts that much more.
+    const int w = scene.camera.width(), h = scene.camera.height();
+    const CropWindow window = render_window(options.crop, w, h);
+    return double(spp) * (double(window.width()) * double(window.height())) / (double(w) * double(h));
+}
+
 RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& options) const {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
     auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
 
-    const int width = scene.camera.width(), height = scene.camera.height();
+    // With a crop, the films cover the window only, while samples keep the pixel coordinates of the
+    // whole image (so a crop is bit for bit that window of the full render).
+    const int full_width = scene.camera.width(), full_height = scene.camera.height();
+    const CropWindow window = render_window(options.crop, full_width, full_height);
+    const int width = window.width(), height = window.height();
     constexpr int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
     const int64_t tile_count = int64_t(tiles_x) * tiles_y;
@@ -88,10 +100,11 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         int64_t applied = 0;
         auto render_tile = [&](int64_t t) {
             PathCounters& c = counters[size_t(this_thread_index())];
+            // Film coordinates of the tile; the image's are (window.x0 + x, window.y0 + y).
             const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
             const int x1 = std::min(x0 + tile, width), y1 = std::min(y0 + tile, height);
             SplatRecorder& rec = splats[size_t(t)];
-            rec.begin(width, height, (x1 - x0) * (y1 - y0), n, options.clamp);
+            rec.begin(window, (x1 - x0) * (y1 - y0), n, options.clamp);
             film.save_rect(x0, y0, x1, y1);
             touched[size_t(t)] = 1;
             Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
@@ -101,10 +114,11 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                     // Checked per pixel, so that Ctrl-C is answered within a fraction of a second
                     // at any resolution; the unfinished pass is then dropped as a whole.
                     if (cancelled()) { interrupted.store(true, std::memory_order_relaxed); return; }
+                    const int px = window.x0 + x, py = window.y0 + y;
                     for (int s = first; s < first + n; ++s) {
                         rec.next_sample();
-                        sampler.start_pixel_sample(x, y, s);
-                        Spectrum L = sample_pixel(x, y, s, sampler, ctx);
+                        sampler.start_pixel_sample(px, py, s);
+                        Spectrum L = sample_pixel(px, py, s, sampler, ctx);
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
                         L = clamp_max_component(L, options.clamp);  // splats: clamped by the recorder
                         film.add_sample(x, y, L);
@@ -164,7 +178,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         report(double(spp_done));
     }
 
-    result.image = film.develop(std::max(spp_done, 1));  // splats: divided by the passes' samples per pixel
+    result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
     result.spp = spp_done;
     result.seconds = elapsed();
     result.samples = uint64_t(spp_done) * uint64_t(width) * uint64_t(height);

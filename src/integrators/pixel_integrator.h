@@ -31,6 +31,10 @@ class PixelIntegrator : public Integrator {
   public:
     RenderResult render(const Scene& scene, const RenderOptions& options) const override;
 
+    /// What splats of light paths (light tracing, BDPT's t = 1) are divided by when a film is
+    /// developed: the samples per pixel, times the fraction of the image that the crop covers.
+    static double light_splat_samples(const Scene& scene, const RenderOptions& options, int spp);
+
   protected:
     /// The estimate for sample `index` of pixel (x, y), the sampler already positioned there. The
     /// default generates the camera ray through a filter-distributed point and calls Li; light-path

@@ -8,16 +8,20 @@
 #include <cstdint>
 #include <vector>
 #include "film/film.h"
+#include "integrators/integrator.h"
 
 namespace neumann {
 
 class SplatRecorder {
   public:
-    /// Starts recording a tile of `pixels` pixels with `samples` samples each, for films of this
-    /// size; splats on the image (target 0) are clamped to `clamp` (clamp_max_component; 0 = off).
-    void begin(int width, int height, int pixels, int samples, float clamp = 0) {
-        width_ = width;
-        height_ = height;
+    /// Starts recording a tile of `pixels` pixels with `samples` samples each, for films that cover
+    /// `window` of the image; splats on the image (target 0) are clamped to `clamp`
+    /// (clamp_max_component; 0 = off).
+    void begin(const CropWindow& window, int pixels, int samples, float clamp = 0) {
+        x0_ = window.x0;
+        y0_ = window.y0;
+        width_ = window.width();
+        height_ = window.height();
         samples_ = samples;
         clamp_ = clamp;
         entries_.clear();
@@ -26,13 +30,14 @@ class SplatRecorder {
     }
     /// Called before each (pixel, sample) of the tile, in the tile's loop order (pixel-major).
     void next_sample() { starts_.push_back(uint32_t(entries_.size())); }
-    /// A contribution at a raster position on film `target` (0 = the image; others are extra films
-    /// an integrator registers, such as BDPT's per-strategy images). Dropped outside the film.
-    /// The clamp applies to the image only: the strategy images show what each strategy gave.
+    /// A contribution at a raster position of the whole image on film `target` (0 = the image;
+    /// others are extra films an integrator registers, such as BDPT's per-strategy images).
+    /// Dropped outside the films' window. The clamp applies to the image only: the strategy
+    /// images show what each strategy gave.
     void add(Vec2f raster, const Spectrum& v, uint32_t target = 0) {
         if (!(raster.x >= 0) || !(raster.y >= 0)) return;  // also rejects NaN
-        const int x = int(raster.x), y = int(raster.y);
-        if (x >= width_ || y >= height_) return;
+        const int x = int(raster.x) - x0_, y = int(raster.y) - y0_;
+        if (x < 0 || y < 0 || x >= width_ || y >= height_) return;
         const Spectrum c = target == 0 ? clamp_max_component(v, clamp_) : v;
         entries_.push_back({target, uint32_t(y) * uint32_t(width_) + uint32_t(x), {c.r, c.g, c.b}});
     }
@@ -63,7 +68,7 @@ class SplatRecorder {
         uint32_t pixel;
         float v[3];
     };
-    int width_ = 0, height_ = 0, samples_ = 0;
+    int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0, samples_ = 0;
     float clamp_ = 0;
     std::vector<Entry> entries_;
     std::vector<uint32_t> starts_;  // per (pixel, sample), then one past the end

@@ -329,3 +329,29 @@ TEST(Cli, ClampMustBePositiveAndBoundsPathTracedPixels) {
     ASSERT_TRUE(clamped) << diag.to_string();
     for (const auto& p : clamped->pixels) ASSERT_LE(p.max_component(), 2.0f);
 }
+
+TEST(Cli, CropIsThatWindowOfTheFullRenderAndBadCropsAreBadInput) {
+    fs::path full = scratch("full.pfm"), crop = scratch("crop.pfm");
+    const std::string common = " --spp 2 --resolution 32x24 --sampler independent -q";
+    ASSERT_EQ(run("render " + scenes + "/cornell-box.json -o " + full.string() + common).code, 0);
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop 3,5,20,17");
+    ASSERT_EQ(r.code, 0) << r.err;
+    neumann::Diagnostics diag;
+    auto a = neumann::read_image(full.string(), diag), b = neumann::read_image(crop.string(), diag);
+    ASSERT_TRUE(a && b) << diag.to_string();
+    ASSERT_EQ(b->width, 17);
+    ASSERT_EQ(b->height, 12);
+    for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 17; ++x)
+            for (int c = 0; c < 3; ++c) ASSERT_EQ(b->at(x, y)[c], a->at(x + 3, y + 5)[c]) << x << "," << y;
+
+    std::ofstream(crop) << "precious";
+    for (const char* bad : {"abc", "1,2,3", "1,2,3,4,5", "5,5,5,9", "5,9,8,9", "8,0,4,4", "-1,0,4,4", "0,0,33,24", "0,0,32,25"}) {
+        CliRun e = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop " + bad);
+        EXPECT_EQ(e.code, 2) << bad;
+        EXPECT_NE(e.err.find("--crop"), std::string::npos) << e.err;
+    }
+    EXPECT_EQ(slurp(crop), "precious");
+    CliRun e = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop 0,0,40,10");
+    EXPECT_NE(e.err.find("not a window of the 32x24 image"), std::string::npos) << e.err;
+}

@@ -75,7 +75,7 @@ TEST(Clamp, LightPathSplatsAreClampedOneByOne) {
     // A splat is clamped, not a pixel: several light paths may land on one pixel, so light tracing
     // and BDPT pixels can still exceed the limit; what must hold is that each splat is at most it.
     SplatRecorder rec;
-    rec.begin(4, 4, 1, 1, 2.0f);
+    rec.begin({0, 0, 4, 4}, 1, 1, 2.0f);
     rec.next_sample();
     rec.add({1.5f, 1.5f}, {10, 5, 1});
     rec.add({1.5f, 1.5f}, {10, 5, 1}, 1);  // a strategy image: not clamped
@@ -99,5 +99,54 @@ TEST(Clamp, LightPathSplatsAreClampedOneByOne) {
         const RenderResult clamped = render_with(*scene, integrator, opt);
         EXPECT_LT(max_component(clamped.image), 0.5f * max_component(free.image)) << integrator;
         EXPECT_LT(total(clamped.image), 0.9 * total(free.image)) << integrator;
+    }
+}
+
+namespace {
+
+double window_total(const Image& img, const CropWindow& w) {
+    double s = 0;
+    for (int y = w.y0; y < w.y1; ++y)
+        for (int x = w.x0; x < w.x1; ++x) s += double(img.at(x, y).r) + img.at(x, y).g + img.at(x, y).b;
+    return s;
+}
+
+}  // namespace
+
+TEST(Crop, PathTracedCropIsBitForBitThatWindowOfTheFullRender) {
+    auto scene = scene_from_json(bright_emitter_scene);
+    ASSERT_TRUE(scene);
+    RenderOptions opt;
+    opt.spp = 3;
+    opt.max_depth = 3;
+    const RenderResult full = render_with(*scene, "path", opt);
+    opt.crop = {5, 3, 29, 22};  // not aligned with the 16-pixel tiles
+    const RenderResult crop = render_with(*scene, "path", opt);
+    ASSERT_EQ(crop.image.width, 24);
+    ASSERT_EQ(crop.image.height, 19);
+    EXPECT_EQ(crop.samples, 24u * 19u * 3u);
+    for (int y = 0; y < 19; ++y)
+        for (int x = 0; x < 24; ++x)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_EQ(crop.image.at(x, y)[c], full.image.at(x + 5, y + 3)[c]) << x << "," << y;
+}
+
+TEST(Crop, LightPathsOfACropKeepTheBrightnessOfTheFullRender) {
+    // Light paths start from the crop's sample slots only, and their splats outside it are
+    // dropped; the crop must still be as bright as that window of the full render.
+    auto scene = scene_from_json(bright_emitter_scene);
+    ASSERT_TRUE(scene);
+    const CropWindow w{4, 6, 20, 22};
+    for (const char* integrator : {"light", "bdpt"}) {
+        RenderOptions opt;
+        opt.spp = 64;
+        opt.max_depth = 1;
+        opt.clamp = 50;  // tames the emitter's fireflies: the totals vary by about 1.5 % between seeds
+        const RenderResult full = render_with(*scene, integrator, opt);
+        opt.crop = w;
+        const RenderResult crop = render_with(*scene, integrator, opt);
+        const double expected = window_total(full.image, w);
+        const double got = window_total(crop.image, {0, 0, w.width(), w.height()});
+        EXPECT_NEAR(got / expected, 1.0, 0.1) << integrator;  // without the correction: 0.26
     }
 }

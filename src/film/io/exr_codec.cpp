@@ -97,10 +97,17 @@ std::optional<Image> decode_exr(std::string_view bytes, std::string& error) {
     }
 }
 
-bool encode_exr(const Image& img, bool half, std::string& out, std::string& error) {
+bool encode_exr(const Image& img, const ImageWriteOptions& options, std::string& out, std::string& error) {
     static_assert(sizeof(Spectrum) == 3 * sizeof(float), "EXR slices assume packed RGB floats");
     try {
-        Imf::Header header(img.width, img.height);
+        const bool half = options.exr_half;
+        // A crop is the data window of the full image's display window.
+        const Imath::Box2i data(Imath::V2i(options.data_x, options.data_y),
+                                Imath::V2i(options.data_x + img.width - 1, options.data_y + img.height - 1));
+        const Imath::Box2i display = options.display_width > 0 && options.display_height > 0
+                                         ? Imath::Box2i(Imath::V2i(0, 0), Imath::V2i(options.display_width - 1, options.display_height - 1))
+                                         : data;
+        Imf::Header header(display, data);
         header.compression() = Imf::ZIP_COMPRESSION;
         const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
         for (const char* n : {"R", "G", "B"}) header.channels().insert(n, Imf::Channel(type));
@@ -118,10 +125,11 @@ bool encode_exr(const Image& img, bool half, std::string& out, std::string& erro
             xs = sizeof(Spectrum);
         }
         const size_t component = half ? sizeof(Imath::half) : sizeof(float);
+        const size_t ys = xs * size_t(img.width);
         Imf::FrameBuffer fb;
-        fb.insert("R", Imf::Slice(type, base, xs, xs * size_t(img.width)));
-        fb.insert("G", Imf::Slice(type, base + component, xs, xs * size_t(img.width)));
-        fb.insert("B", Imf::Slice(type, base + 2 * component, xs, xs * size_t(img.width)));
+        fb.insert("R", Imf::Slice::Make(type, base, data, xs, ys));
+        fb.insert("G", Imf::Slice::Make(type, base + component, data, xs, ys));
+        fb.insert("B", Imf::Slice::Make(type, base + 2 * component, data, xs, ys));
         Imf::StdOSStream stream;
         {
             // The file is complete (line offset table written) only once OutputFile is destroyed.

@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 #include "film/image.h"
+#include "film/io/image_io.h"
 
 namespace neumann::detail {
 
@@ -13,7 +14,7 @@ std::optional<Image> decode_pfm(std::string_view bytes, std::string& error);
 std::optional<Image> decode_rgbe(std::string_view bytes, std::string& error);
 std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::string& error);  // stb_image
 
-bool encode_exr(const Image& img, bool half, std::string& out, std::string& error);
+bool encode_exr(const Image& img, const ImageWriteOptions& options, std::string& out, std::string& error);
 bool encode_pfm(const Image& img, std::string& out, std::string& error);
 bool encode_rgbe(const Image& img, std::string& out, std::string& error);
 bool encode_png(const Image& img, std::string& out, std::string& error);  // stb_image_write

@@ -106,7 +106,7 @@ bool write_image(const std::string& path, const Image& img, std::string& error, 
     const std::string ext = lower_extension(path);
     std::string bytes, why;
     bool ok;
-    if (ext == "exr") ok = detail::encode_exr(img, options.exr_half, bytes, why);
+    if (ext == "exr") ok = detail::encode_exr(img, options, bytes, why);
     else if (ext == "pfm") ok = detail::encode_pfm(img, bytes, why);
     else if (ext == "hdr") ok = detail::encode_rgbe(img, bytes, why);
     else if (ext == "png") ok = detail::encode_png(img, bytes, why);

@@ -20,6 +20,9 @@ std::optional<Image> read_image_raw_ldr(const std::string& path, Diagnostics& di
 
 struct ImageWriteOptions {
     bool exr_half = false;  // EXR pixel type: 16-bit half (smaller) or 32-bit float (lossless)
+    // EXR only: the image is the data window at (data_x, data_y) of a display window of
+    // display_width x display_height (a crop of a larger image); 0 = the image is the whole.
+    int display_width = 0, display_height = 0, data_x = 0, data_y = 0;
 };
 
 /// Writes by extension: .exr (half or float RGB, ZIP), .pfm (float RGB), .hdr (RLE RGBE),
