@@ -38,3 +38,10 @@ if(TARGET neumann)
                    sh ${CMAKE_BINARY_DIR}/install-test ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR})
   set_tests_properties(app.InstallPutsNeumannInBin PROPERTIES LABELS app PASS_REGULAR_EXPRESSION "neumann 0\\.1\\.0")
 endif()
+
+# The EXR layer tests read files back with OpenEXR itself (tests/io/exr_channels.h).
+foreach(t test_io test_app)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE OpenEXR::OpenEXR)
+  endif()
+endforeach()

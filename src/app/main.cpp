@@ -93,6 +93,8 @@ int main(int argc, char** argv) {
     render->add_option("--resolution", args.resolution, "Image size WxH, e.g. 640x480");
     render->add_option("--crop", args.crop,
                        "Render only the window x0,y0,x1,y1 of the image (pixels, x1 and y1 excluded); the output is its size");
+    render->add_option("--aov", args.aov,
+                       "Extra EXR layers, comma-separated: alpha, albedo, normal, depth, variance");
     render->add_option("--accel", args.accel, "Acceleration structure: bvh, bvh-sbvh, kdtree, embree, bruteforce");
     render->add_option("--sampler", args.sampler, "Sampler: independent, stratified, sobol");
     render->add_option("--stats", args.stats, "Write render statistics as JSON to this file");

@@ -11,7 +11,7 @@ namespace neumann {
 struct RenderArgs {
     std::string scene;
     std::string output;              // default: the scene's name with .png beside the working folder
-    std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies, crop;
+    std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies, crop, aov;
     std::optional<int> spp, threads, max_depth;
     std::optional<uint64_t> seed;
     std::optional<double> time_s, clamp;

@@ -19,6 +19,9 @@ void Film::save_rect(int x0, int y0, int x1, int y1) {
         const size_t row = size_t(y) * size_t(width_);
         std::copy(pixels_.begin() + ptrdiff_t(row + size_t(x0)), pixels_.begin() + ptrdiff_t(row + size_t(x1)),
                   saved_.begin() + ptrdiff_t(row + size_t(x0)));
+        const size_t k = channel_count_;
+        std::copy(channels_.begin() + ptrdiff_t((row + size_t(x0)) * k), channels_.begin() + ptrdiff_t((row + size_t(x1)) * k),
+                  saved_channels_.begin() + ptrdiff_t((row + size_t(x0)) * k));
     }
 }
 
@@ -28,6 +31,9 @@ void Film::restore_rect(int x0, int y0, int x1, int y1) {
         const size_t row = size_t(y) * size_t(width_);
         std::copy(saved_.begin() + ptrdiff_t(row + size_t(x0)), saved_.begin() + ptrdiff_t(row + size_t(x1)),
                   pixels_.begin() + ptrdiff_t(row + size_t(x0)));
+        const size_t k = channel_count_;
+        std::copy(saved_channels_.begin() + ptrdiff_t((row + size_t(x0)) * k), saved_channels_.begin() + ptrdiff_t((row + size_t(x1)) * k),
+                  channels_.begin() + ptrdiff_t((row + size_t(x0)) * k));
     }
 }
 

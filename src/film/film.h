@@ -47,10 +47,21 @@ class Film {
         has_splats_ = true;
     }
 
+    /// Extra per-pixel sums (a pixel's layers: alpha, albedo, ...), `count` doubles per pixel,
+    /// allocated only here; call before enable_saves. add_channels adds count values to pixel (x, y).
+    void enable_channels(int count) { channel_count_ = size_t(count); channels_.assign(pixels_.size() * channel_count_, 0.0); }
+    void add_channels(int x, int y, const double* v) {
+        double* c = &channels_[(size_t(y) * size_t(width_) + size_t(x)) * channel_count_];
+        for (size_t k = 0; k < channel_count_; ++k) c[k] += v[k];
+    }
+    double channel_sum(size_t pixel, int k) const { return channels_[pixel * channel_count_ + size_t(k)]; }
+    /// The sum of component c of the samples of a pixel y * width + x.
+    double sample_sum(size_t pixel, int c) const { return pixels_[pixel].sum[c]; }
+
     /// Copies the pixel sums of the rectangle [x0, x1) x [y0, y1) aside; restore_rect puts them
     /// back. A pass that is interrupted restores the tiles it had touched, so that it leaves no trace.
     /// Call enable_saves() once first; then threads may save and restore disjoint rectangles.
-    void enable_saves() { saved_.resize(pixels_.size()); }
+    void enable_saves() { saved_.resize(pixels_.size()); saved_channels_.resize(channels_.size()); }
     void save_rect(int x0, int y0, int x1, int y1);
     void restore_rect(int x0, int y0, int x1, int y1);
     /// The same for the whole splat buffer.
@@ -71,6 +82,8 @@ class Film {
     std::vector<Pixel> saved_;   // save_rect's copies (allocated by enable_saves)
     std::vector<double> splat_;  // 3 per pixel, allocated by the first splat
     std::vector<double> saved_splat_;
+    size_t channel_count_ = 0;
+    std::vector<double> channels_, saved_channels_;  // channel_count_ per pixel
     bool has_splats_ = false;
 };
 

@@ -1,5 +1,6 @@
 // A linear RGB float image in row-major order, top row first. Readers and writers live in image_io.h.
 #pragma once
+#include <string>
 #include <vector>
 #include "math/spectrum.h"
 
@@ -14,6 +15,13 @@ struct Image {
     Spectrum& at(int x, int y) { return pixels[size_t(y) * size_t(width) + size_t(x)]; }
     const Spectrum& at(int x, int y) const { return pixels[size_t(y) * size_t(width) + size_t(x)]; }
     bool empty() const { return pixels.empty(); }
+};
+
+/// One named float channel of an image's size, row-major like Image (an EXR layer such as "A",
+/// "albedo.R" or "Z").
+struct ImageChannel {
+    std::string name;
+    std::vector<float> values;
 };
 
 }  // namespace neumann

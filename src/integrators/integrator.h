@@ -34,6 +34,16 @@ inline CropWindow render_window(const CropWindow& crop, int width, int height) {
     return {std::max(crop.x0, 0), std::max(crop.y0, 0), std::min(crop.x1, width), std::min(crop.y1, height)};
 }
 
+/// Per-pixel layers besides the image, each the mean over the pixel's camera samples.
+struct LayerRequest {
+    bool alpha = false;     // 1 where the camera ray hits geometry, 0 where it escapes
+    bool albedo = false;    // the first hit's BSDF albedo
+    bool normal = false;    // the first hit's world-space shading normal
+    bool depth = false;     // distance along the camera ray to the first hit (0 on a miss)
+    bool variance = false;  // estimated variance of the pixel's mean over its camera-path samples
+    bool any() const { return alpha || albedo || normal || depth || variance; }
+};
+
 struct RenderOptions {
     int spp = 16;                 // samples per pixel to reach (with a time budget: a cap, 0 = none)
     double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
@@ -46,10 +56,12 @@ struct RenderOptions {
     float clamp = 0;              // > 0: every camera-path sample and image splat whose largest RGB
                                   // component exceeds it is scaled down to it (biased; 0 = off)
     CropWindow crop;              // render only this window (the image is its size); empty = all
+    LayerRequest layers;          // nothing is allocated for layers not asked for
 };
 
 struct RenderResult {
     Image image;                  // linear radiance (of the crop window when there is one)
+    std::vector<ImageChannel> layers;  // those of options.layers, named as EXR channels, image-sized
     int spp = 0;                  // samples per pixel completed
     double seconds = 0;           // wall time spent rendering
     uint64_t rays = 0;            // closest-hit and shadow rays traced

@@ -6,6 +6,7 @@
 #include "core/parallel.h"
 #include "film/film.h"
 #include "film/filter.h"
+#include "integrators/pixel_layers.h"
 #include "integrators/splat_recorder.h"
 
 namespace neumann {
@@ -45,6 +46,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     const int sampler_spp = spp_target == (1 << 30) ? 1024 : spp_target;
 
     Film film(width, height);
+    const LayerLayout layout = layer_layout(options.layers);
+    if (layout.count > 0) film.enable_channels(layout.count);
     film.enable_saves();
     std::vector<Film*> films{&film};
     for (Film* f : extra_splat_films()) films.push_back(f);
@@ -109,6 +112,11 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             touched[size_t(t)] = 1;
             Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
             PixelContext ctx{scene, options, filter, rec, c, sampler_spp};
+            // The layers look at the camera ray from a sampler of their own with the same keys: the
+            // ray of the default sample_pixel (and BDPT's), whatever the integrator does with its
+            // own sampler, and the image stays bit for bit what it is without layers.
+            Sampler layer_sampler(scene.settings.sampler, sampler_spp, options.seed);
+            double layer_values[LayerLayout::max_count] = {};
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
                     // Checked per pixel, so that Ctrl-C is answered within a fraction of a second
@@ -122,6 +130,19 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
                         L = clamp_max_component(L, options.clamp);  // splats: clamped by the recorder
                         film.add_sample(x, y, L);
+                        if (layout.count == 0) continue;
+                        if (layout.first_hit) {
+                            layer_sampler.start_pixel_sample(px, py, s);
+                            const Vec2f offset = filter.sample_offset(layer_sampler.get_pixel_2d());
+                            const Vec2f lens = layer_sampler.get_2d();
+                            const Ray ray = scene.camera.generate_ray(
+                                {float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y}, lens);
+                            ++c.rays;
+                            first_hit_values(scene, ray, layout, layer_values);
+                        }
+                        if (layout.squares >= 0)
+                            for (int k = 0; k < 3; ++k) layer_values[layout.squares + k] = double(L[k]) * double(L[k]);
+                        film.add_channels(x, y, layer_values);
                     }
                 }
             rec.finish();
@@ -179,6 +200,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     }
 
     result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
+    if (layout.count > 0) result.layers = develop_layers(film, layout, spp_done);
     result.spp = spp_done;
     result.seconds = elapsed();
     result.samples = uint64_t(spp_done) * uint64_t(width) * uint64_t(height);

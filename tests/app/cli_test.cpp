@@ -355,3 +355,60 @@ TEST(Cli, CropIsThatWindowOfTheFullRenderAndBadCropsAreBadInput) {
     CliRun e = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop 0,0,40,10");
     EXPECT_NE(e.err.find("not a window of the 32x24 image"), std::string::npos) << e.err;
 }
+
+#include "io/exr_channels.h"
+
+TEST(Cli, AovLayersOfAPlaneFacingTheCamera) {
+    // A diffuse plane at distance 3 perpendicular to the view, covering the left of a narrow view
+    // (fov 2 degrees: the rays of one pixel are parallel to 1e-6); the right columns see the sky.
+    fs::path scene = scratch("plane.json"), out = scratch("layers.exr");
+    std::ofstream(scene) << R"({
+      "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 2, "resolution": [15, 15]},
+      "sampler": {"type": "independent", "spp": 4},
+      "materials": {"m": {"type": "diffuse", "albedo": [0.2, 0.4, 0.6]}},
+      "shapes": [{"type": "quad", "vertices": [[-1, -1, 0], [0.02, -1, 0], [0.02, 1, 0], [-1, 1, 0]], "material": "m"}],
+      "lights": [{"type": "environment", "radiance": 1}]
+    })";
+    CliRun r = run("render " + scene.string() + " -o " + out.string() + " --aov depth,normal,albedo,variance,alpha -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const neumann::test::ExrChannels e = neumann::test::read_exr_channels(out.string());
+    std::vector<std::string> names;
+    for (const auto& [name, values] : e.channels) names.push_back(name);
+    EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R", "Z", "albedo.B", "albedo.G", "albedo.R", "normal.X",
+                                               "normal.Y", "normal.Z", "variance.B", "variance.G", "variance.R"}));
+    EXPECT_NEAR(e.at("Z", 7, 7), 3.0f, 3.0f * 2e-6f);
+    EXPECT_EQ(e.at("A", 7, 7), 1.0f);
+    EXPECT_EQ(e.at("A", 0, 3), 1.0f);
+    EXPECT_EQ(e.at("A", 12, 7), 0.0f);  // the sky
+    EXPECT_EQ(e.at("Z", 12, 7), 0.0f);
+    EXPECT_EQ(e.at("variance.R", 12, 7), 0.0f);
+    EXPECT_GT(e.at("variance.R", 3, 7), 0.0f);
+    EXPECT_NEAR(e.at("normal.X", 7, 7), 0.0f, 1e-6f);
+    EXPECT_NEAR(e.at("normal.Y", 7, 7), 0.0f, 1e-6f);
+    EXPECT_NEAR(e.at("normal.Z", 7, 7), 1.0f, 1e-6f);
+    EXPECT_NEAR(e.at("albedo.R", 7, 7), 0.2f, 1e-6f);
+    EXPECT_NEAR(e.at("albedo.G", 7, 7), 0.4f, 1e-6f);
+    EXPECT_NEAR(e.at("albedo.B", 7, 7), 0.6f, 1e-6f);
+
+    // A crop keeps its place in the full image.
+    r = run("render " + scene.string() + " -o " + out.string() + " --aov alpha --crop 2,3,9,7 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const neumann::test::ExrChannels c = neumann::test::read_exr_channels(out.string());
+    EXPECT_EQ(c.display.max.x, 14);
+    EXPECT_EQ(c.data.min.x, 2);
+    EXPECT_EQ(c.data.min.y, 3);
+    EXPECT_EQ(c.width, 7);
+    EXPECT_EQ(c.height, 4);
+    EXPECT_EQ(c.channels.size(), 4u);
+
+    // Bad requests exit 2 before rendering.
+    CliRun bad = run("render " + scene.string() + " -o " + out.string() + " --aov depth,colour -q");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("unknown --aov 'colour' (valid: alpha, albedo, normal, depth, variance)"), std::string::npos) << bad.err;
+    bad = run("render " + scene.string() + " -o " + scratch("layers.png").string() + " --aov depth -q");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--aov needs an .exr output"), std::string::npos) << bad.err;
+    // Without --aov an EXR has only R, G, B.
+    ASSERT_EQ(run("render " + scene.string() + " -o " + out.string() + " -q").code, 0);
+    EXPECT_EQ(neumann::test::read_exr_channels(out.string()).channels.size(), 3u);
+}

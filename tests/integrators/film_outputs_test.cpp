@@ -150,3 +150,86 @@ TEST(Crop, LightPathsOfACropKeepTheBrightnessOfTheFullRender) {
         EXPECT_NEAR(got / expected, 1.0, 0.1) << integrator;  // without the correction: 0.26
     }
 }
+
+namespace {
+
+const std::vector<float>& layer(const RenderResult& r, const std::string& name) {
+    for (const ImageChannel& c : r.layers)
+        if (c.name == name) return c.values;
+    ADD_FAILURE() << "no layer " << name;
+    static const std::vector<float> none;
+    return none;
+}
+
+}  // namespace
+
+TEST(Layers, TheImageIsBitForBitTheSameWithAndWithoutLayers) {
+    auto scene = scene_from_json(bright_emitter_scene);
+    ASSERT_TRUE(scene);
+    for (const char* integrator : {"path", "light", "bdpt", "ao"}) {
+        RenderOptions opt;
+        opt.spp = 2;
+        opt.max_depth = 3;
+        const RenderResult plain = render_with(*scene, integrator, opt);
+        EXPECT_TRUE(plain.layers.empty());
+        opt.layers = {true, true, true, true, true};
+        const RenderResult with = render_with(*scene, integrator, opt);
+        EXPECT_EQ(with.layers.size(), 11u);
+        ASSERT_EQ(plain.image.pixels.size(), with.image.pixels.size());
+        for (size_t i = 0; i < plain.image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c) ASSERT_EQ(plain.image.pixels[i][c], with.image.pixels[i][c]) << integrator;
+    }
+}
+
+TEST(Layers, VarianceIsZeroWhereTheImageIsConstantAndMatchesTheSpreadBetweenSeeds) {
+    // A diffuse sphere in a uniform environment, independent samples: the background is exactly 1
+    // in every sample; on the sphere each pixel's mean varies between seeds by what the variance
+    // layer predicts from one run.
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 0, 2.2], "look_at": [0, 0, 0], "fov": 40, "resolution": [24, 24]},
+      "sampler": {"type": "independent"},
+      "materials": {"m": {"type": "diffuse", "albedo": 0.5}},
+      "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m"}],
+      "lights": [{"type": "environment", "radiance": 1}]
+    })");
+    ASSERT_TRUE(scene);
+    const int spp = 4, runs = 16, w = 24;
+    RenderOptions opt;
+    opt.spp = spp;
+    opt.max_depth = 4;
+    opt.layers.variance = true;
+    opt.layers.alpha = true;
+    std::vector<double> sum(size_t(w * w)), sum_sq(size_t(w * w)), predicted(size_t(w * w));
+    for (int k = 0; k < runs; ++k) {
+        opt.seed = stat::test_seed(77) + uint64_t(k);
+        const RenderResult r = render_with(*scene, "path", opt);
+        const std::vector<float>& var = layer(r, "variance.G");
+        const std::vector<float>& alpha = layer(r, "A");
+        ASSERT_EQ(var.size(), size_t(w * w));
+        for (size_t i = 0; i < var.size(); ++i) {
+            if (alpha[i] == 0) { EXPECT_EQ(var[i], 0.0f) << "background pixel " << i; }
+            const double v = r.image.pixels[i].g;
+            sum[i] += v;
+            sum_sq[i] += v * v;
+            predicted[i] += var[i];
+        }
+    }
+    // Averaged over the pixels fully on the sphere (alpha 1 in the last run is enough: it is
+    // the same geometry every run).
+    double between = 0, within = 0;
+    int n = 0;
+    for (int y = 0; y < w; ++y)
+        for (int x = 0; x < w; ++x) {
+            const double dx = x + 0.5 - w / 2.0, dy = y + 0.5 - w / 2.0;
+            if (dx * dx + dy * dy > 0.6 * 0.6 * (w / 2.0) * (w / 2.0)) continue;
+            const size_t i = size_t(y * w + x);
+            const double m = sum[i] / runs;
+            between += (sum_sq[i] - runs * m * m) / (runs - 1);
+            within += predicted[i] / runs;
+            ++n;
+        }
+    ASSERT_GT(n, 100);
+    ASSERT_GT(within, 0);
+    // About 5 % between test seeds; dividing by n instead of n - 1 gives 0.75.
+    EXPECT_NEAR(within / between, 1.0, 0.15) << "predicted " << within / n << ", between seeds " << between / n;
+}

@@ -396,3 +396,53 @@ TEST(ImageIo, PngWithAnEmptyIdatChunkDecodesAsWithout) {
     ASSERT_EQ(a->pixels.size(), b->pixels.size());
     for (size_t i = 0; i < a->pixels.size(); ++i) EXPECT_EQ(a->pixels[i].g, b->pixels[i].g);
 }
+
+#include "io/exr_channels.h"
+
+TEST(ExrLayers, ExtraChannelsAndTheCropWindowReadBackWithOpenExr) {
+    neumann::Image img(3, 2);
+    for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = {float(i), 0.5f, 2.0f};
+    std::vector<neumann::ImageChannel> layers{{"A", {1, 0, 1, 0, 1, 0.5f}}, {"Z", {3, 3.25f, 4, 5, 6, 7}},
+                                              {"albedo.R", {0.1f, 0.2f, 0.3f, 0.4f, 0.5f, 0.6f}}};
+    for (bool half : {false, true}) {
+        const std::string path = ::testing::TempDir() + (half ? "layers_half.exr" : "layers.exr");
+        neumann::ImageWriteOptions opt;
+        opt.exr_half = half;
+        opt.channels = &layers;
+        opt.display_width = 10;
+        opt.display_height = 8;
+        opt.data_x = 4;
+        opt.data_y = 5;
+        std::string error;
+        ASSERT_TRUE(neumann::write_image(path, img, error, opt)) << error;
+        const neumann::test::ExrChannels r = neumann::test::read_exr_channels(path);
+        EXPECT_EQ(r.display.max.x, 9);
+        EXPECT_EQ(r.display.max.y, 7);
+        EXPECT_EQ(r.data.min.x, 4);
+        EXPECT_EQ(r.data.min.y, 5);
+        EXPECT_EQ(r.width, 3);
+        EXPECT_EQ(r.height, 2);
+        std::vector<std::string> names;
+        for (const auto& [name, values] : r.channels) names.push_back(name);
+        EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R", "Z", "albedo.R"}));
+        const float tol = half ? 2e-3f : 0;
+        for (int y = 0; y < 2; ++y)
+            for (int x = 0; x < 3; ++x) {
+                const size_t i = size_t(y) * 3 + size_t(x);
+                EXPECT_NEAR(r.at("R", x, y), img.pixels[i].r, tol * img.pixels[i].r);
+                for (const auto& l : layers) EXPECT_NEAR(r.at(l.name, x, y), l.values[i], tol * 4) << l.name;
+            }
+        // Our own reader gives the data window's RGB.
+        neumann::Diagnostics diag;
+        auto back = neumann::read_image(path, diag);
+        ASSERT_TRUE(back) << diag.to_string();
+        EXPECT_EQ(back->width, 3);
+        EXPECT_EQ(back->at(2, 1).r, 5.0f);
+    }
+    std::vector<neumann::ImageChannel> wrong{{"A", {1, 2}}};
+    neumann::ImageWriteOptions opt;
+    opt.channels = &wrong;
+    std::string error;
+    EXPECT_FALSE(neumann::write_image(::testing::TempDir() + "wrong.exr", img, error, opt));
+    EXPECT_NE(error.find("channel 'A' has 2 values for 6 pixels"), std::string::npos) << error;
+}

@@ -130,6 +130,20 @@ bool encode_exr(const Image& img, const ImageWriteOptions& options, std::string&
         fb.insert("R", Imf::Slice::Make(type, base, data, xs, ys));
         fb.insert("G", Imf::Slice::Make(type, base + component, data, xs, ys));
         fb.insert("B", Imf::Slice::Make(type, base + 2 * component, data, xs, ys));
+        // Extra channels: floats as they are, or halves converted once (kept alive until written).
+        std::vector<std::vector<Imath::half>> extra_halves;
+        if (options.channels)
+            for (const ImageChannel& c : *options.channels) {
+                header.channels().insert(c.name, Imf::Channel(type));
+                const char* p = reinterpret_cast<const char*>(c.values.data());
+                size_t step = sizeof(float);
+                if (half) {
+                    extra_halves.emplace_back(c.values.begin(), c.values.end());
+                    p = reinterpret_cast<const char*>(extra_halves.back().data());
+                    step = sizeof(Imath::half);
+                }
+                fb.insert(c.name, Imf::Slice::Make(type, const_cast<char*>(p), data, step, step * size_t(img.width)));
+            }
         Imf::StdOSStream stream;
         {
             // The file is complete (line offset table written) only once OutputFile is destroyed.

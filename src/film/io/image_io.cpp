@@ -103,6 +103,13 @@ bool write_image(const std::string& path, const Image& img, std::string& error, 
                 std::to_string(img.height) + " with " + std::to_string(img.pixels.size()) + " pixels";
         return false;
     }
+    if (options.channels)
+        for (const ImageChannel& c : *options.channels)
+            if (c.values.size() != img.pixels.size()) {
+                error = "cannot write image '" + resolved_path(path) + "': channel '" + c.name + "' has " +
+                        std::to_string(c.values.size()) + " values for " + std::to_string(img.pixels.size()) + " pixels";
+                return false;
+            }
     const std::string ext = lower_extension(path);
     std::string bytes, why;
     bool ok;

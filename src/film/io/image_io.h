@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 #include "core/diagnostics.h"
 #include "film/image.h"
 
@@ -23,9 +24,11 @@ struct ImageWriteOptions {
     // EXR only: the image is the data window at (data_x, data_y) of a display window of
     // display_width x display_height (a crop of a larger image); 0 = the image is the whole.
     int display_width = 0, display_height = 0, data_x = 0, data_y = 0;
+    // EXR only: more channels beside R, G, B, each of the image's size (A, albedo.R, Z, ...).
+    const std::vector<ImageChannel>* channels = nullptr;
 };
 
-/// Writes by extension: .exr (half or float RGB, ZIP), .pfm (float RGB), .hdr (RLE RGBE),
+/// Writes by extension: .exr (half or float RGB and options.channels, ZIP), .pfm (float RGB), .hdr (RLE RGBE),
 /// .png (8-bit sRGB: expects display-referred values in [0, 1], already tone-mapped; applies
 /// the sRGB OETF and clamps). The file is written to "<path>.tmp.<pid>.<n>" and renamed onto
 /// path only when complete, so an existing file survives any failure. Returns false with a
