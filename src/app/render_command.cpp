@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -42,6 +43,29 @@ bool parse_resolution(const std::string& s, int& w, int& h) {
     w = a;
     h = b;
     return true;
+}
+
+/// "x0,y0,x1,y1" in pixels; the range is checked once the resolution is known.
+bool parse_crop(const std::string& s, CropWindow& c) {
+    char extra = 0;
+    return std::sscanf(s.c_str(), "%d,%d,%d,%d%c", &c.x0, &c.y0, &c.x1, &c.y1, &extra) == 4;
+}
+
+/// A comma-separated list of layer names; false with the first unknown name in `bad`.
+bool parse_layers(const std::string& s, LayerRequest& r, std::string& bad) {
+    size_t start = 0;
+    for (;;) {
+        const size_t end = s.find(',', start);
+        const std::string name = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+        if (name == "albedo") r.albedo = true;
+        else if (name == "normal") r.normal = true;
+        else if (name == "depth") r.depth = true;
+        else if (name == "variance") r.variance = true;
+        else if (name == "alpha") r.alpha = true;
+        else { bad = name; return false; }
+        if (end == std::string::npos) return true;
+        start = end + 1;
+    }
 }
 
 /// Fails early (before a long render) when the output cannot be created.
@@ -88,6 +112,11 @@ int run_render(const RenderArgs& args) {
         print_error("--resolution must look like WIDTHxHEIGHT with both in [1, 16384], got '" + *args.resolution + "'");
         return 2;
     }
+    CropWindow crop;
+    if (args.crop && !parse_crop(*args.crop, crop)) {
+        print_error("--crop must look like x0,y0,x1,y1 (pixels, x1 and y1 excluded), got '" + *args.crop + "'");
+        return 2;
+    }
     SamplerKind sampler_kind{};
     if (args.sampler && !parse_sampler_kind(*args.sampler, sampler_kind)) {
         print_error("unknown --sampler '" + *args.sampler + "' (expected independent, stratified or sobol)");
@@ -99,6 +128,17 @@ int run_render(const RenderArgs& args) {
         print_error("unsupported output format '" + ext + "' for '" + output + "' (expected .exr, .pfm, .hdr or .png)");
         return 2;
     }
+    LayerRequest layers;
+    if (args.aov) {
+        std::string bad;
+        if (!parse_layers(*args.aov, layers, bad)) {
+            print_error("unknown --aov '" + bad + "' (valid: alpha, albedo, normal, depth, variance)");
+            return 2;
+        }
+        if (ext != ".exr") { print_error("--aov needs an .exr output, got '" + output + "'"); return 2; }
+    }
+    // Alpha only when asked (Mitsuba always writes it): its first-hit ray per sample made the
+    // path-traced Cornell box about 16 % slower.
     std::string io_error;
     if (!check_writable(output, io_error)) { print_error(io_error); return 2; }
     if (args.stats && !check_writable(*args.stats, io_error)) { print_error(io_error); return 2; }
@@ -129,6 +169,13 @@ int run_render(const RenderArgs& args) {
         d.height = height;
         scene->camera = Camera(d);
     }
+    const int full_w = scene->camera.width(), full_h = scene->camera.height();
+    if (args.crop && !(crop.x0 >= 0 && crop.y0 >= 0 && crop.x1 > crop.x0 && crop.y1 > crop.y0 && crop.x1 <= full_w &&
+                       crop.y1 <= full_h)) {
+        print_error(fmt::format("--crop {} is not a window of the {}x{} image (need 0 <= x0 < x1 <= {} and 0 <= y0 < y1 <= {})",
+                                *args.crop, full_w, full_h, full_w, full_h));
+        return 2;
+    }
     auto integrator = make_integrator(s.integrator);
     if (!integrator) {
         std::string names;
@@ -143,6 +190,13 @@ int run_render(const RenderArgs& args) {
     opt.time_budget_s = args.time_s.value_or(0);
     opt.spp = args.spp.value_or(args.time_s ? 0 : s.spp);
     opt.cancel = args.cancel;
+    opt.clamp = float(args.clamp.value_or(0));
+    opt.crop = crop;
+    opt.layers = layers;
+    if (args.clamp && !(opt.clamp > 0 && std::isfinite(opt.clamp))) {
+        print_error("--clamp must be a radiance > 0 within the float range, got " + std::to_string(*args.clamp));
+        return 2;
+    }
     if (args.write_strategies) {
         if (s.integrator != "bdpt") { print_error("--write-strategies needs --integrator bdpt"); return 2; }
         std::error_code ec;
@@ -169,8 +223,18 @@ int run_render(const RenderArgs& args) {
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
     const Image out_image = ext == ".png" ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
-    if (!write_image(output, out_image, io_error)) { print_error(io_error); return 1; }
+    ImageWriteOptions write_options;
+    if (args.crop) {
+        // EXR keeps where the crop sits: its data window inside the full display window.
+        write_options.display_width = full_w;
+        write_options.display_height = full_h;
+        write_options.data_x = crop.x0;
+        write_options.data_y = crop.y0;
+    }
+    if (!result.layers.empty()) write_options.channels = &result.layers;
+    if (!write_image(output, out_image, io_error, write_options)) { print_error(io_error); return 1; }
 
+    const CropWindow window = render_window(crop, full_w, full_h);
     double sps = result.seconds > 0 ? double(result.samples) / result.seconds : 0;
     if (args.stats) {
         const double rps = result.seconds > 0 ? double(result.rays) / result.seconds : 0.0;
@@ -178,16 +242,17 @@ int run_render(const RenderArgs& args) {
             "{{\n  \"integrator\": \"{}\",\n  \"spp\": {},\n  \"seconds\": {:.6f},\n  \"threads\": {},\n"
             "  \"rays\": {},\n  \"samples\": {},\n  \"samples_per_second\": {:.3f},\n  \"rays_per_second\": {:.3f},\n"
             "  \"invalid_samples\": {},\n  \"resolution\": [{}, {}],\n  \"accel\": \"{}\",\n  \"accel_build_ms\": {:.3f},\n"
-            "  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n  \"output\": \"{}\"\n}}\n",
+            "  \"crop\": [{}, {}, {}, {}],\n  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n"
+            "  \"output\": \"{}\"\n}}\n",
             integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
             result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
-            scene->accel_build_ms, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
+            scene->accel_build_ms, window.x0, window.y0, window.x1, window.y1, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
             json::escape(output));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {
         std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s rendering after %s loading, %.2f Msamples/s, %.2f Mrays/s)\n",
-                     fs::absolute(output).string().c_str(), scene->camera.width(), scene->camera.height(),
+                     fs::absolute(output).string().c_str(), result.image.width, result.image.height,
                      integrator->name(), result.spp, format_duration(result.seconds).c_str(), format_duration(load_s).c_str(),
                      sps * 1e-6, result.seconds > 0 ? double(result.rays) / result.seconds * 1e-6 : 0.0);
         if (result.invalid_samples > 0)

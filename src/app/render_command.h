@@ -11,10 +11,10 @@ namespace neumann {
 struct RenderArgs {
     std::string scene;
     std::string output;              // default: the scene's name with .png beside the working folder
-    std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies;
+    std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies, crop, aov;
     std::optional<int> spp, threads, max_depth;
     std::optional<uint64_t> seed;
-    std::optional<double> time_s;
+    std::optional<double> time_s, clamp;
     bool quiet = false;
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
     std::atomic<bool>* rendering = nullptr;      // set once loading is over and rendering begins

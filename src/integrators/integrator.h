@@ -1,6 +1,7 @@
 // The entry point every light-transport algorithm shares: render(scene, options) with a common
 // sample budget, time budget, cancellation, progress report and statistics.
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -19,6 +20,30 @@ struct RenderProgress {
     int spp_done = 0;
 };
 
+/// A window [x0, x1) x [y0, y1) of the image in pixels; an empty one means the whole image.
+struct CropWindow {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
+/// The pixels a render covers: the crop inside the image, or the whole image.
+inline CropWindow render_window(const CropWindow& crop, int width, int height) {
+    if (crop.empty()) return {0, 0, width, height};
+    return {std::max(crop.x0, 0), std::max(crop.y0, 0), std::min(crop.x1, width), std::min(crop.y1, height)};
+}
+
+/// Per-pixel layers besides the image, each the mean over the pixel's camera samples.
+struct LayerRequest {
+    bool alpha = false;     // 1 where the camera ray hits geometry, 0 where it escapes
+    bool albedo = false;    // the first hit's BSDF albedo
+    bool normal = false;    // the first hit's world-space shading normal
+    bool depth = false;     // distance along the camera ray to the first hit (0 on a miss)
+    bool variance = false;  // estimated variance of the pixel's mean over its camera-path samples
+    bool any() const { return alpha || albedo || normal || depth || variance; }
+};
+
 struct RenderOptions {
     int spp = 16;                 // samples per pixel to reach (with a time budget: a cap, 0 = none)
     double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
@@ -28,10 +53,15 @@ struct RenderOptions {
     int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
     std::string write_strategies_dir;  // bdpt: also write each (s, t) strategy's image here ("" = no)
+    float clamp = 0;              // > 0: every camera-path sample and image splat whose largest RGB
+                                  // component exceeds it is scaled down to it (biased; 0 = off)
+    CropWindow crop;              // render only this window (the image is its size); empty = all
+    LayerRequest layers;          // nothing is allocated for layers not asked for
 };
 
 struct RenderResult {
-    Image image;                  // linear radiance
+    Image image;                  // linear radiance (of the crop window when there is one)
+    std::vector<ImageChannel> layers;  // those of options.layers, named as EXR channels, image-sized
     int spp = 0;                  // samples per pixel completed
     double seconds = 0;           // wall time spent rendering
     uint64_t rays = 0;            // closest-hit and shadow rays traced

@@ -6,6 +6,7 @@
 #include "core/parallel.h"
 #include "film/film.h"
 #include "film/filter.h"
+#include "integrators/pixel_layers.h"
 #include "integrators/splat_recorder.h"
 
 namespace neumann {
@@ -18,13 +19,25 @@ Spectrum PixelIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, Pixe
     return Li(ctx.scene, ray, sampler, ctx.options, ctx.counters);
 }
 
+double PixelIntegrator::light_splat_samples(const Scene& scene, const RenderOptions& options, int spp) {
+    // Light paths start from the window's sample slots only, and splats from all of them may land
+    // anywhere: a crop traces window/image as many, so each counts that much more.
+    const int w = scene.camera.width(), h = scene.camera.height();
+    const CropWindow window = render_window(options.crop, w, h);
+    return double(spp) * (double(window.width()) * double(window.height())) / (double(w) * double(h));
+}
+
 RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& options) const {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
     auto cancelled = [&] { return options.cancel && options.cancel->load(std::memory_order_relaxed); };
 
-    const int width = scene.camera.width(), height = scene.camera.height();
+    // With a crop, the films cover the window only, while samples keep the pixel coordinates of the
+    // whole image (so a crop is bit for bit that window of the full render).
+    const int full_width = scene.camera.width(), full_height = scene.camera.height();
+    const CropWindow window = render_window(options.crop, full_width, full_height);
+    const int width = window.width(), height = window.height();
     constexpr int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
     const int64_t tile_count = int64_t(tiles_x) * tiles_y;
@@ -33,6 +46,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     const int sampler_spp = spp_target == (1 << 30) ? 1024 : spp_target;
 
     Film film(width, height);
+    const LayerLayout layout = layer_layout(options.layers);
+    if (layout.count > 0) film.enable_channels(layout.count);
     film.enable_saves();
     std::vector<Film*> films{&film};
     for (Film* f : extra_splat_films()) films.push_back(f);
@@ -88,25 +103,46 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         int64_t applied = 0;
         auto render_tile = [&](int64_t t) {
             PathCounters& c = counters[size_t(this_thread_index())];
+            // Film coordinates of the tile; the image's are (window.x0 + x, window.y0 + y).
             const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
             const int x1 = std::min(x0 + tile, width), y1 = std::min(y0 + tile, height);
             SplatRecorder& rec = splats[size_t(t)];
-            rec.begin(width, height, (x1 - x0) * (y1 - y0), n);
+            rec.begin(window, (x1 - x0) * (y1 - y0), n, options.clamp);
             film.save_rect(x0, y0, x1, y1);
             touched[size_t(t)] = 1;
             Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
             PixelContext ctx{scene, options, filter, rec, c, sampler_spp};
+            // The layers look at the camera ray from a sampler of their own with the same keys: the
+            // ray of the default sample_pixel (and BDPT's), whatever the integrator does with its
+            // own sampler, and the image stays bit for bit what it is without layers.
+            Sampler layer_sampler(scene.settings.sampler, sampler_spp, options.seed);
+            double layer_values[LayerLayout::max_count] = {};
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
                     // Checked per pixel, so that Ctrl-C is answered within a fraction of a second
                     // at any resolution; the unfinished pass is then dropped as a whole.
                     if (cancelled()) { interrupted.store(true, std::memory_order_relaxed); return; }
+                    const int px = window.x0 + x, py = window.y0 + y;
                     for (int s = first; s < first + n; ++s) {
                         rec.next_sample();
-                        sampler.start_pixel_sample(x, y, s);
-                        Spectrum L = sample_pixel(x, y, s, sampler, ctx);
+                        sampler.start_pixel_sample(px, py, s);
+                        Spectrum L = sample_pixel(px, py, s, sampler, ctx);
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
+                        L = clamp_max_component(L, options.clamp);  // splats: clamped by the recorder
                         film.add_sample(x, y, L);
+                        if (layout.count == 0) continue;
+                        if (layout.first_hit) {
+                            layer_sampler.start_pixel_sample(px, py, s);
+                            const Vec2f offset = filter.sample_offset(layer_sampler.get_pixel_2d());
+                            const Vec2f lens = layer_sampler.get_2d();
+                            const Ray ray = scene.camera.generate_ray(
+                                {float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y}, lens);
+                            ++c.rays;
+                            first_hit_values(scene, ray, layout, layer_values);
+                        }
+                        if (layout.squares >= 0)
+                            for (int k = 0; k < 3; ++k) layer_values[layout.squares + k] = double(L[k]) * double(L[k]);
+                        film.add_channels(x, y, layer_values);
                     }
                 }
             rec.finish();
@@ -163,7 +199,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         report(double(spp_done));
     }
 
-    result.image = film.develop(std::max(spp_done, 1));  // splats: divided by the passes' samples per pixel
+    result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
+    if (layout.count > 0) result.layers = develop_layers(film, layout, spp_done);
     result.spp = spp_done;
     result.seconds = elapsed();
     result.samples = uint64_t(spp_done) * uint64_t(width) * uint64_t(height);

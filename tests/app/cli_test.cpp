@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -318,4 +319,109 @@ TEST(Cli, DegenerateAndCoincidentTrianglesAreReportedAndSkipped) {
     EXPECT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.err.find("warning: 10 of 100010 triangles are degenerate"), std::string::npos) << r.err;
     EXPECT_NE(slurp(stats).find("\"skipped_triangles\": 10,"), std::string::npos) << slurp(stats);
+}
+
+TEST(Cli, ClampMustBePositiveAndBoundsPathTracedPixels) {
+    for (const char* v : {"-1", "0", "nan", "abc", "1e-60"}) {
+        CliRun r = run("render " + scenes + "/cornell-box.json --clamp " + std::string(v) + " -q");
+        EXPECT_EQ(r.code, 2) << v;
+        EXPECT_NE(r.err.find("--clamp must be a radiance > 0"), std::string::npos) << r.err;
+    }
+    // The Cornell box's ceiling light is seen directly (radiance far above 2).
+    fs::path out = scratch("clamped.pfm");
+    ASSERT_EQ(run("render " + scenes + "/cornell-box.json -o " + out.string() + " --spp 2 --resolution 24x24 -q").code, 0);
+    neumann::Diagnostics diag;
+    auto free = neumann::read_image(out.string(), diag);
+    ASSERT_TRUE(free) << diag.to_string();
+    float free_max = 0;
+    for (const auto& p : free->pixels) free_max = std::max(free_max, p.max_component());
+    EXPECT_GT(free_max, 2.0f);
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --spp 2 --resolution 24x24 --clamp 2 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto clamped = neumann::read_image(out.string(), diag);
+    ASSERT_TRUE(clamped) << diag.to_string();
+    for (const auto& p : clamped->pixels) ASSERT_LE(p.max_component(), 2.0f);
+}
+
+TEST(Cli, CropIsThatWindowOfTheFullRenderAndBadCropsAreBadInput) {
+    fs::path full = scratch("full.pfm"), crop = scratch("crop.pfm");
+    const std::string common = " --spp 2 --resolution 32x24 --sampler independent -q";
+    ASSERT_EQ(run("render " + scenes + "/cornell-box.json -o " + full.string() + common).code, 0);
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop 3,5,20,17");
+    ASSERT_EQ(r.code, 0) << r.err;
+    neumann::Diagnostics diag;
+    auto a = neumann::read_image(full.string(), diag), b = neumann::read_image(crop.string(), diag);
+    ASSERT_TRUE(a && b) << diag.to_string();
+    ASSERT_EQ(b->width, 17);
+    ASSERT_EQ(b->height, 12);
+    for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 17; ++x)
+            for (int c = 0; c < 3; ++c) ASSERT_EQ(b->at(x, y)[c], a->at(x + 3, y + 5)[c]) << x << "," << y;
+
+    std::ofstream(crop) << "precious";
+    for (const char* bad : {"abc", "1,2,3", "1,2,3,4,5", "5,5,5,9", "5,9,8,9", "8,0,4,4", "-1,0,4,4", "0,0,33,24", "0,0,32,25"}) {
+        CliRun e = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop " + bad);
+        EXPECT_EQ(e.code, 2) << bad;
+        EXPECT_NE(e.err.find("--crop"), std::string::npos) << e.err;
+    }
+    EXPECT_EQ(slurp(crop), "precious");
+    CliRun e = run("render " + scenes + "/cornell-box.json -o " + crop.string() + common + " --crop 0,0,40,10");
+    EXPECT_NE(e.err.find("not a window of the 32x24 image"), std::string::npos) << e.err;
+}
+
+#include "io/exr_channels.h"
+
+TEST(Cli, AovLayersOfAPlaneFacingTheCamera) {
+    // A diffuse plane at distance 3 perpendicular to the view, covering the left of a narrow view
+    // (fov 2 degrees: the rays of one pixel are parallel to 1e-6); the right columns see the sky.
+    fs::path scene = scratch("plane.json"), out = scratch("layers.exr");
+    std::ofstream(scene) << R"({
+      "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 2, "resolution": [15, 15]},
+      "sampler": {"type": "independent", "spp": 4},
+      "materials": {"m": {"type": "diffuse", "albedo": [0.2, 0.4, 0.6]}},
+      "shapes": [{"type": "quad", "vertices": [[-1, -1, 0], [0.02, -1, 0], [0.02, 1, 0], [-1, 1, 0]], "material": "m"}],
+      "lights": [{"type": "environment", "radiance": 1}]
+    })";
+    CliRun r = run("render " + scene.string() + " -o " + out.string() + " --aov depth,normal,albedo,variance,alpha -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const neumann::test::ExrChannels e = neumann::test::read_exr_channels(out.string());
+    std::vector<std::string> names;
+    for (const auto& [name, values] : e.channels) names.push_back(name);
+    EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R", "Z", "albedo.B", "albedo.G", "albedo.R", "normal.X",
+                                               "normal.Y", "normal.Z", "variance.B", "variance.G", "variance.R"}));
+    EXPECT_NEAR(e.at("Z", 7, 7), 3.0f, 3.0f * 2e-6f);
+    EXPECT_EQ(e.at("A", 7, 7), 1.0f);
+    EXPECT_EQ(e.at("A", 0, 3), 1.0f);
+    EXPECT_EQ(e.at("A", 12, 7), 0.0f);  // the sky
+    EXPECT_EQ(e.at("Z", 12, 7), 0.0f);
+    EXPECT_EQ(e.at("variance.R", 12, 7), 0.0f);
+    EXPECT_GT(e.at("variance.R", 3, 7), 0.0f);
+    EXPECT_NEAR(e.at("normal.X", 7, 7), 0.0f, 1e-6f);
+    EXPECT_NEAR(e.at("normal.Y", 7, 7), 0.0f, 1e-6f);
+    EXPECT_NEAR(e.at("normal.Z", 7, 7), 1.0f, 1e-6f);
+    EXPECT_NEAR(e.at("albedo.R", 7, 7), 0.2f, 1e-6f);
+    EXPECT_NEAR(e.at("albedo.G", 7, 7), 0.4f, 1e-6f);
+    EXPECT_NEAR(e.at("albedo.B", 7, 7), 0.6f, 1e-6f);
+
+    // A crop keeps its place in the full image.
+    r = run("render " + scene.string() + " -o " + out.string() + " --aov alpha --crop 2,3,9,7 -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const neumann::test::ExrChannels c = neumann::test::read_exr_channels(out.string());
+    EXPECT_EQ(c.display.max.x, 14);
+    EXPECT_EQ(c.data.min.x, 2);
+    EXPECT_EQ(c.data.min.y, 3);
+    EXPECT_EQ(c.width, 7);
+    EXPECT_EQ(c.height, 4);
+    EXPECT_EQ(c.channels.size(), 4u);
+
+    // Bad requests exit 2 before rendering.
+    CliRun bad = run("render " + scene.string() + " -o " + out.string() + " --aov depth,colour -q");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("unknown --aov 'colour' (valid: alpha, albedo, normal, depth, variance)"), std::string::npos) << bad.err;
+    bad = run("render " + scene.string() + " -o " + scratch("layers.png").string() + " --aov depth -q");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--aov needs an .exr output"), std::string::npos) << bad.err;
+    // Without --aov an EXR has only R, G, B.
+    ASSERT_EQ(run("render " + scene.string() + " -o " + out.string() + " -q").code, 0);
+    EXPECT_EQ(neumann::test::read_exr_channels(out.string()).channels.size(), 3u);
 }

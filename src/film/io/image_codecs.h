@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 #include "film/image.h"
+#include "film/io/image_io.h"
 
 namespace neumann::detail {
 
@@ -15,7 +16,7 @@ std::optional<Image> decode_ldr(std::string_view bytes, bool srgb_decode, std::s
 /// Coverage into r = g = b: the alpha channel when there is one, else the luminance (no sRGB decode).
 std::optional<Image> decode_ldr_coverage(std::string_view bytes, std::string& error);
 
-bool encode_exr(const Image& img, bool half, std::string& out, std::string& error);
+bool encode_exr(const Image& img, const ImageWriteOptions& options, std::string& out, std::string& error);
 bool encode_pfm(const Image& img, std::string& out, std::string& error);
 bool encode_rgbe(const Image& img, std::string& out, std::string& error);
 bool encode_png(const Image& img, std::string& out, std::string& error);  // stb_image_write

@@ -116,10 +116,17 @@ bool write_image(const std::string& path, const Image& img, std::string& error, 
                 std::to_string(img.height) + " with " + std::to_string(img.pixels.size()) + " pixels";
         return false;
     }
+    if (options.channels)
+        for (const ImageChannel& c : *options.channels)
+            if (c.values.size() != img.pixels.size()) {
+                error = "cannot write image '" + resolved_path(path) + "': channel '" + c.name + "' has " +
+                        std::to_string(c.values.size()) + " values for " + std::to_string(img.pixels.size()) + " pixels";
+                return false;
+            }
     const std::string ext = lower_extension(path);
     std::string bytes, why;
     bool ok;
-    if (ext == "exr") ok = detail::encode_exr(img, options.exr_half, bytes, why);
+    if (ext == "exr") ok = detail::encode_exr(img, options, bytes, why);
     else if (ext == "pfm") ok = detail::encode_pfm(img, bytes, why);
     else if (ext == "hdr") ok = detail::encode_rgbe(img, bytes, why);
     else if (ext == "png") ok = detail::encode_png(img, bytes, why);
