@@ -6,7 +6,8 @@ Film::Film(int width, int height)
     : width_(width), height_(height), pixels_(size_t(width) * size_t(height)) {}
 
 void Film::add_splat(Vec2f raster, const Spectrum& v) {
-    if (!(raster.x >= 0) || !(raster.y >= 0)) return;  // also rejects NaN
+    // Compared as floats first: also rejects NaN, and converting a huge value to int is undefined.
+    if (!(raster.x >= 0) || !(raster.y >= 0) || !(raster.x < float(width_)) || !(raster.y < float(height_))) return;
     const int x = int(raster.x), y = int(raster.y);
     if (x >= width_ || y >= height_) return;
     const float c[3] = {v.r, v.g, v.b};

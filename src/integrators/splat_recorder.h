@@ -35,7 +35,8 @@ class SplatRecorder {
     /// Dropped outside the films' window. The clamp applies to the image only: the strategy
     /// images show what each strategy gave.
     void add(Vec2f raster, const Spectrum& v, uint32_t target = 0) {
-        if (!(raster.x >= 0) || !(raster.y >= 0)) return;  // also rejects NaN
+        // Compared as floats first: also rejects NaN, and converting a huge value to int is undefined.
+        if (!(raster.x >= 0) || !(raster.y >= 0) || !(raster.x < 1e9f) || !(raster.y < 1e9f)) return;
         const int x = int(raster.x) - x0_, y = int(raster.y) - y0_;
         if (x < 0 || y < 0 || x >= width_ || y >= height_) return;
         const Spectrum c = target == 0 ? clamp_max_component(v, clamp_) : v;

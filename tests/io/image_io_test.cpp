@@ -623,6 +623,7 @@ TEST(ImageIo, CoverageIsTheAlphaChannelOrElseTheLuminance) {
     auto h = read_image_coverage(dir.file("c.pfm"), d);
     ASSERT_TRUE(h) << d.to_string();
     EXPECT_FLOAT_EQ(h->at(0, 0).r, Spectrum(0.2f, 0.6f, 0.9f).luminance());
+}
 
 #include "io/exr_channels.h"
 
