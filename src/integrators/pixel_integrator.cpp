@@ -19,6 +19,9 @@ Spectrum PixelIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, Pixe
     return Li(ctx.scene, ray, sampler, ctx.options, ctx.counters);
 }
 
+void PixelIntegrator::begin_pass(const Scene&, const RenderOptions&, const PassInfo&) const {}
+void PixelIntegrator::end_pass(const Scene&, const RenderOptions&, const PassInfo&) const {}
+
 double PixelIntegrator::light_splat_samples(const Scene& scene, const RenderOptions& options, int spp) {
     // Light paths start from the window's sample slots only, and splats from all of them may land
     // anywhere: a crop traces window/image as many, so each counts that much more.
@@ -58,6 +61,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     RenderResult result;
     int spp_done = 0;
     int pass_spp = 1;
+    int pass_index = 0;
     double last_pass_s = 0;
 
     // Progress, also from inside long passes (a tile that finishes reports when a second has passed).
@@ -90,6 +94,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         }
         const int first = spp_done;
         const auto pass_start = clock::now();
+        const PassInfo pass{pass_index, first, n};
+        begin_pass(scene, options, pass);
         std::fill(touched.begin(), touched.end(), uint8_t(0));
         for (Film* f : films) f->save_splats();
         // Tiles are handed out in order. With one sample per pixel in the pass (large images),
@@ -189,6 +195,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                     for (const SplatRecorder& rec : splats)
                         if (!rec.empty()) rec.apply_sample(s, films.data(), films.size());
         }
+        end_pass(scene, options, pass);
+        ++pass_index;
         last_pass_s = std::chrono::duration<double>(clock::now() - pass_start).count();
         last_pass_s = std::max(last_pass_s, 1e-6);
         spp_done += n;

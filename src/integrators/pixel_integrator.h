@@ -27,6 +27,13 @@ struct PixelContext {
     int sampler_spp;   // the samples per pixel the pixel sampler was built for
 };
 
+/// One pass of the driver: samples [first_sample, first_sample + samples) of every pixel.
+struct PassInfo {
+    int index = 0;          // 0, 1, 2, ... in the order the passes run
+    int first_sample = 0;
+    int samples = 0;
+};
+
 class PixelIntegrator : public Integrator {
   public:
     RenderResult render(const Scene& scene, const RenderOptions& options) const override;
@@ -40,6 +47,15 @@ class PixelIntegrator : public Integrator {
     /// default generates the camera ray through a filter-distributed point and calls Li; light-path
     /// integrators override it and splat into ctx.film.
     virtual Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const;
+
+    /// Called before each pass's pixel work, on the calling thread: the place for work a pass
+    /// shares between its pixels (tracing photons, building a point structure). The default does
+    /// nothing, as camera-path integrators need nothing there.
+    virtual void begin_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const;
+    /// Called after a pass has finished and its splats are on the film (never for a pass dropped by
+    /// Ctrl-C): the place to update per-pixel statistics such as a progressive radius. The default
+    /// does nothing.
+    virtual void end_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const;
 
     /// Extra films that splats may target (SplatRecorder::add's target i + 1 is films[i]); they are
     /// filled in the same fixed order as the image. Asked once per render.

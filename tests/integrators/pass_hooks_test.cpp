@@ -1,0 +1,91 @@
+// The pass driver's hooks: begin_pass before every pass's pixel work, end_pass after every pass that
+// finished, with the sample ranges of the passes covering 0..spp exactly once and in order.
+#include <mutex>
+#include <thread>
+
+#include "integrators/pixel_integrator.h"
+#include "render_helpers.h"
+
+using namespace neumann;
+using namespace neumann::test;
+
+namespace {
+
+class RecordingIntegrator : public PixelIntegrator {
+  public:
+    const char* name() const override { return "recording"; }
+    mutable std::mutex mutex;
+    mutable std::vector<PassInfo> begun, ended;
+    mutable std::vector<int> samples_seen_in_pass;  // per begun pass: samples of pixel (0, 0)
+    mutable bool sample_outside_pass = false;
+    std::atomic<bool>* press_ctrl_c_in_pass_2 = nullptr;
+
+  protected:
+    void begin_pass(const Scene&, const RenderOptions&, const PassInfo& pass) const override {
+        std::lock_guard<std::mutex> lock(mutex);
+        begun.push_back(pass);
+        samples_seen_in_pass.push_back(0);
+    }
+    void end_pass(const Scene&, const RenderOptions&, const PassInfo& pass) const override {
+        std::lock_guard<std::mutex> lock(mutex);
+        ended.push_back(pass);
+    }
+    Spectrum sample_pixel(int x, int y, int index, Sampler&, PixelContext&) const override {
+        std::lock_guard<std::mutex> lock(mutex);
+        const PassInfo& p = begun.back();
+        if (begun.size() != ended.size() + 1 || index < p.first_sample || index >= p.first_sample + p.samples)
+            sample_outside_pass = true;
+        if (x == 0 && y == 0) ++samples_seen_in_pass.back();
+        if (press_ctrl_c_in_pass_2 && begun.size() == 2) press_ctrl_c_in_pass_2->store(true);
+        return Spectrum(1.0f);
+    }
+    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override {
+        return Spectrum(1.0f);
+    }
+};
+
+}  // namespace
+
+TEST(PassHooks, BracketEveryPassAndCoverTheSamplesInOrder) {
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [8, 8]},
+      "shapes": [{"type": "sphere", "radius": 1, "emission": 1}]})");
+    ASSERT_TRUE(scene);
+    RecordingIntegrator integ;
+    RenderOptions opt;
+    opt.spp = 37;
+    opt.max_pass_spp = 8;  // several passes
+    RenderResult r = integ.render(*scene, opt);
+    EXPECT_EQ(r.spp, 37);
+    EXPECT_FALSE(integ.sample_outside_pass);
+    ASSERT_EQ(integ.begun.size(), integ.ended.size());
+    ASSERT_GE(integ.begun.size(), 5u);
+    int next = 0;
+    for (size_t i = 0; i < integ.begun.size(); ++i) {
+        EXPECT_EQ(integ.begun[i].index, int(i));
+        EXPECT_EQ(integ.begun[i].first_sample, next);
+        EXPECT_EQ(integ.ended[i].first_sample, next);
+        EXPECT_EQ(integ.samples_seen_in_pass[i], integ.begun[i].samples);
+        next += integ.begun[i].samples;
+    }
+    EXPECT_EQ(next, 37);
+}
+
+TEST(PassHooks, AnInterruptedPassBeginsButDoesNotEnd) {
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [8, 8]},
+      "shapes": [{"type": "sphere", "radius": 1, "emission": 1}]})");
+    ASSERT_TRUE(scene);
+    RecordingIntegrator integ;
+    std::atomic<bool> cancel{false};
+    integ.press_ctrl_c_in_pass_2 = &cancel;
+    RenderOptions opt;
+    opt.spp = 64;
+    opt.max_pass_spp = 2;
+    opt.cancel = &cancel;
+    RenderResult r = integ.render(*scene, opt);
+    EXPECT_TRUE(r.cancelled);
+    ASSERT_EQ(integ.begun.size(), 2u);
+    ASSERT_EQ(integ.ended.size(), 1u);
+    EXPECT_EQ(r.spp, integ.ended[0].samples) << "only the finished pass counts";
+}
