@@ -47,3 +47,15 @@ foreach(t test_io test_app)
     target_link_libraries(${t} PRIVATE OpenEXR::OpenEXR)
   endif()
 endforeach()
+
+# No file of src/ or tests/<folder> includes a header from a layer above its own
+# (tools/check_layers.py, docs/ARCHITECTURE.md "Layers"); --self-test feeds the check a fake tree
+# with upward includes, which it must reject.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME layers.NoUpwardIncludes
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME layers.CheckRejectsUpwardIncludes
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py --self-test)
+  set_tests_properties(layers.NoUpwardIncludes layers.CheckRejectsUpwardIncludes PROPERTIES LABELS layers)
+endif()

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <memory>
 #include <vector>
-#include "film/image.h"
+#include "core/image.h"
 #include "math/vec.h"
 
 namespace neumann {

@@ -2,7 +2,7 @@
 // applied by the PNG writer. The filmic curve is Narkowicz's fit of the ACES reference transform.
 #pragma once
 #include <string>
-#include "film/image.h"
+#include "core/image.h"
 
 namespace neumann {
 

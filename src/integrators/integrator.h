@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include "film/image.h"
+#include "core/image.h"
 #include "scene/scene.h"
 
 namespace neumann {

@@ -15,7 +15,7 @@
 // positive density: a black pixel next to a bright one is sampled too. The density over
 // directions is pdf(u, v) / (2 pi^2 sin theta).
 #pragma once
-#include "film/image.h"
+#include "core/image.h"
 #include "lights/light_sample.h"
 #include "math/bounds.h"
 #include "math/distribution.h"

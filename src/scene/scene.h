@@ -6,7 +6,7 @@
 #include <vector>
 #include "accel/accel.h"
 #include "core/diagnostics.h"
-#include "film/image.h"
+#include "core/image.h"
 #include "film/filter.h"
 #include "film/tonemap.h"
 #include "lights/light.h"

@@ -15,7 +15,7 @@
 #include "scene/loaders/json.h"
 #include "scene/loaders/obj_loader.h"
 #include "scene/loaders/ply_loader.h"
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 
 namespace neumann {
 

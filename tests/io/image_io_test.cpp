@@ -12,7 +12,7 @@
 #include "film/io/image_io.h"
 #include "lights/rgbe_reader.h"
 #include "math/rng.h"
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 #include "test_paths.h"
 #include "tga_rgba.h"
 

@@ -1,7 +1,7 @@
 // OBJ/MTL reader: face forms, re-indexing, materials, and one golden message per error class.
 #include <gtest/gtest.h>
 #include "scene/loaders/obj_loader.h"
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 #include "test_paths.h"
 
 using namespace neumann;

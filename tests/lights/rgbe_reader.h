@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 #include <vector>
-#include "film/image.h"
+#include "core/image.h"
 
 namespace neumann::test {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
-#include "film/image.h"
+#include "core/image.h"
 #include "rgbe_reader.h"
 #include "shared_data.h"
 

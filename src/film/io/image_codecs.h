@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include "film/image.h"
+#include "core/image.h"
 #include "film/io/image_io.h"
 
 namespace neumann::detail {

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <unistd.h>
 #include "film/io/image_codecs.h"
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 
 namespace neumann {
 

@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 #include "core/diagnostics.h"
-#include "film/image.h"
+#include "core/image.h"
 
 namespace neumann {
 

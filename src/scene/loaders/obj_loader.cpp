@@ -6,7 +6,7 @@
 #include <cctype>
 #include <unordered_map>
 #include <unordered_set>
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 #include "scene/loaders/text_scan.h"
 
 namespace neumann {

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <type_traits>
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 #include "scene/loaders/text_scan.h"
 
 namespace neumann {

@@ -1,4 +1,6 @@
-// A linear RGB float image in row-major order, top row first. Readers and writers live in image_io.h.
+// A linear RGB float image in row-major order, top row first: the pixels of the film, of image
+// textures and of environment maps, so it sits below all of them. Readers and writers live in
+// film/io/image_io.h.
 #pragma once
 #include <string>
 #include <vector>

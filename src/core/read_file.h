@@ -1,5 +1,5 @@
-// Whole-file reads and path helpers shared by the mesh and scene loaders. Reading a file in one
-// call and parsing from memory is several times faster than line-by-line stream input.
+// Whole-file reads and path helpers shared by the mesh, image and scene loaders. Reading a file
+// in one call and parsing from memory is several times faster than line-by-line stream input.
 #pragma once
 #include <optional>
 #include <string>

@@ -1,5 +1,5 @@
 // Whole-file reads (one fread into a string) and small path helpers for the loaders.
-#include "scene/loaders/read_file.h"
+#include "core/read_file.h"
 
 #include <cerrno>
 #include <cstdio>
