@@ -123,7 +123,10 @@ def check_tests(root, layers):
         if layer not in layers:
             return [f"{os.path.join(tests, 'CMakeLists.txt')}: test folder '{folder}' links "
                     f"'{layer}', which is not in the table of tools/check_layers.py"]
-        files += [(p, layer) for p in source_files(os.path.join(tests, folder))]
+        # tests/<folder> tests src/<folder> when there is one (tests/app: the app, linked against
+        # neu_integrators), otherwise the library it links (tests/io: neu_io).
+        own = layer_of(folder, layers) if os.path.isdir(os.path.join(src, folder)) else None
+        files += [(p, own or layer) for p in source_files(os.path.join(tests, folder))]
     return check_tree(files, src, layers)
 
 

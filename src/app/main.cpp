@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 
+#include "app/fatal_error.h"
 #include "app/render_command.h"
 #include "core/fp_traps.h"
 
@@ -66,9 +67,7 @@ CLI::Validator positive_number(const std::string& what, const std::string& descr
         description);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_command(int argc, char** argv) {
     using namespace neumann;
     // Installed first, so that Ctrl-C at any moment follows the rules of on_sigint.
     std::signal(SIGINT, on_sigint);
@@ -128,4 +127,16 @@ int main(int argc, char** argv) {
     }
     if (*info) return run_info(info_args);
     return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        return run_command(argc, argv);
+    } catch (...) {
+        const neumann::FatalError f = neumann::describe_exception(std::current_exception());
+        std::fprintf(stderr, "%s\n", f.message.c_str());
+        return f.exit_code;
+    }
 }

@@ -214,6 +214,7 @@ int run_render(const RenderArgs& args) {
     if (args.rendering) args.rendering->store(true);
     RenderResult result = integrator->render(*scene, opt);
     bar.finish();
+    for (const std::string& w : result.warnings) std::fprintf(stderr, "neumann: warning: %s\n", w.c_str());
     if (result.cancelled && result.spp == 0) {
         // Nothing finished: an image of zeros would only replace whatever the user has.
         std::fprintf(stderr, "neumann: interrupted before the first pass finished; nothing written\n");

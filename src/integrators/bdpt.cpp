@@ -424,7 +424,7 @@ RenderResult BdptIntegrator::render(const Scene& scene, const RenderOptions& opt
         std::string base = options.write_strategies_dir + "/s" + std::to_string(si.s) + "_t" + std::to_string(si.t);
         std::string err;
         if (!write_image(base + "_weighted.exr", si.weighted, err) || !write_image(base + "_unweighted.exr", si.unweighted, err))
-            std::fprintf(stderr, "neumann: warning: %s\n", err.c_str());
+            r.warnings.push_back(err);
     }
     return r;
 }

@@ -68,6 +68,7 @@ struct RenderResult {
     uint64_t samples = 0;         // camera samples (pixels x spp)
     uint64_t invalid_samples = 0; // NaN, infinite or negative estimates rejected before the film
     bool cancelled = false;       // stopped by options.cancel (the image holds the finished passes)
+    std::vector<std::string> warnings;  // for the user, one line each: the library prints nothing
 };
 
 class Integrator {

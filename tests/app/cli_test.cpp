@@ -425,3 +425,21 @@ TEST(Cli, AovLayersOfAPlaneFacingTheCamera) {
     ASSERT_EQ(run("render " + scene.string() + " -o " + out.string() + " -q").code, 0);
     EXPECT_EQ(neumann::test::read_exr_channels(out.string()).channels.size(), 3u);
 }
+
+TEST(Cli, StrategyImagesThatCannotBeWrittenAreWarnedAbout) {
+    // Every strategy image's name taken by a folder: each write fails, the render does not.
+    const fs::path dir = scratch("strategies_blocked");
+    for (int s = 0; s <= 4; ++s)
+        for (int t = 0; t <= 4; ++t)
+            for (const char* kind : {"weighted", "unweighted"})
+                fs::create_directories(dir / ("s" + std::to_string(s) + "_t" + std::to_string(t) + "_" + kind + ".exr"));
+    const fs::path out = scratch("strategies_blocked.exr");
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() +
+                   " --integrator bdpt --spp 1 --max-depth 3 --resolution 16x12 -q --write-strategies " + dir.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("neumann: warning: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("strategies_blocked/s"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(out));
+    fs::remove_all(dir);
+    fs::remove(out);
+}

@@ -1,0 +1,46 @@
+// A strategy image that cannot be written is a warning returned in RenderResult::warnings for the
+// app to print; the render itself goes on and the library prints nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "integrators/integrator.h"
+#include "render_helpers.h"
+
+namespace fs = std::filesystem;
+using namespace neumann;
+
+TEST(StrategyImages, UnwritableFolderIsAReturnedWarningNotAPrintedOne) {
+    auto scene = test::scene_from_json(R"({
+        "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40, "resolution": [8, 6]},
+        "materials": {"white": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+        "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "white"}],
+        "lights": [{"type": "point", "position": [0, 2, 2], "intensity": [5, 5, 5]}]
+    })");
+    ASSERT_TRUE(scene);
+    // A folder inside a regular file can be neither created nor written to.
+    const fs::path blocker = fs::temp_directory_path() / ("neumann_strategies_" + std::to_string(::getpid()));
+    { std::ofstream(blocker) << "not a folder"; }
+    RenderOptions opt;
+    opt.spp = 1;
+    opt.max_depth = 2;
+    opt.write_strategies_dir = (blocker / "strategies").string();
+    auto bdpt = make_integrator("bdpt");
+    testing::internal::CaptureStderr();
+    testing::internal::CaptureStdout();
+    RenderResult r = bdpt->render(*scene, opt);
+    const std::string printed = testing::internal::GetCapturedStdout() + testing::internal::GetCapturedStderr();
+    fs::remove(blocker);
+    EXPECT_EQ(printed, "");
+    ASSERT_FALSE(r.warnings.empty());
+    EXPECT_NE(r.warnings[0].find("strategies/s"), std::string::npos) << r.warnings[0];
+    EXPECT_EQ(r.spp, 1);
+
+    // Written normally, there is nothing to warn about.
+    RenderOptions plain;
+    plain.spp = 1;
+    RenderResult clean = make_integrator("bdpt")->render(*scene, plain);
+    EXPECT_TRUE(clean.warnings.empty());
+}
