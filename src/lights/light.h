@@ -1,5 +1,5 @@
 // The closed set of lights as a std::variant, with free functions that dispatch to each type
-// (STYLE.md 4); the per-path-vertex ones are inline. World space, y up. Units: radiance for area and environment lights, W/sr for
+// (called per sample, so no virtual calls); the per-path-vertex ones are inline. World space, y up. Units: radiance for area and environment lights, W/sr for
 // point and spot, W/m^2 for directional (on a surface facing the light).
 #pragma once
 #include <variant>

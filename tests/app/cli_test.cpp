@@ -266,7 +266,7 @@ TEST(Cli, InfoSaysWhatEmbreeDoesNotTell) {
     EXPECT_TRUE(std::regex_match(lines[9], embree)) << lines[9];
 }
 
-// Floating-point traps on (TESTING.md E): the analytic and Cornell scenes render with every
+// Floating-point traps on (docs/TESTING.md): the analytic and Cornell scenes render with every
 // integrator and structure without one invalid operation, division by zero or overflow, and
 // without rejected samples. A trap would end the process with SIGFPE.
 TEST(Cli, FpTrapsStayQuietOnTheAnalyticScenes) {

@@ -1,4 +1,4 @@
-// Analytic scenes with closed-form answers (TESTING.md section C): the white furnace, a closed
+// Analytic scenes with closed-form answers (docs/TESTING.md): the white furnace, a closed
 // emitting box and a closed two-sided emitting sphere (depth-truncated Neumann series), a diffuse plane under a point light and under a
 // large rectangular emitter, and an emitter seen directly.
 #include "render_helpers.h"
@@ -48,7 +48,7 @@ TEST(Furnace, DiffuseSphereShowsItsAlbedo) {
 }
 
 TEST(Furnace, SmoothGlassAndMirrorAreLossless) {
-    // Albedo-1 objects in a uniform environment: every pixel is 1 (TESTING.md C3). Glass takes many
+    // Albedo-1 objects in a uniform environment: every pixel is 1 (docs/TESTING.md). Glass takes many
     // internal bounces, so the depth is generous; Russian roulette keeps it unbiased.
     for (const char* m : {R"({"type": "dielectric", "ior": 1.5})", R"({"type": "mirror"})"}) {
         auto scene = scene_from_json(furnace_scene(m));
@@ -80,7 +80,7 @@ TEST(Furnace, RoughConductorMatchesItsDirectionalAlbedo) {
 
 TEST(ClosedBox, NeumannSeriesTruncatedAtMaxDepth) {
     // Inside a closed box whose walls emit Le and reflect rho everywhere, radiance is
-    // Le * sum_{k=0..n} rho^k for max depth n (TESTING.md C1); catches depth off-by-one and RR bias.
+    // Le * sum_{k=0..n} rho^k for max depth n (docs/TESTING.md); catches depth off-by-one and RR bias.
     const float Le = 0.5f, rho = 0.6f;
     auto scene = scene_from_json(closed_emitting_box_json(Le, rho));
     ASSERT_TRUE(scene);

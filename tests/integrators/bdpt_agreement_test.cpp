@@ -1,6 +1,6 @@
 // Light tracing, BDPT and path tracing agree per 4x4 image block on a Cornell box with glossy and
 // glass spheres (area, point and spot light) and on an open scene under an environment and a
-// directional light (TESTING.md D). Each estimate's error bar comes from K = 16 independent runs
+// directional light (docs/TESTING.md). Each estimate's error bar comes from K = 16 independent runs
 // (seeds), so it is valid for splatted estimators too. Light tracing is compared only on pixels it
 // can see (no emitter, no delta surface, no sky at the first hit). Negative controls: a splat scale
 // off by (1 + 1/width), an MIS weight whose light-side ratios lost their power and light paths

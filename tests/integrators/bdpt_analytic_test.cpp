@@ -1,5 +1,5 @@
 // Light tracing and BDPT in the closed emitting box and the closed two-sided emitting sphere of
-// analytic_test.cpp (TESTING.md C1): walls that emit Le and reflect rho give Le * sum_{k=0..n} rho^k
+// analytic_test.cpp (docs/TESTING.md): walls that emit Le and reflect rho give Le * sum_{k=0..n} rho^k
 // at max depth n; light tracing cannot see the emission itself (k = 0). Negative control: a splat
 // scale of (1 + 1/W) is rejected.
 #include "bdpt_helpers.h"

@@ -1,5 +1,5 @@
 // The same seed gives a bit-identical image whatever the thread count, the split of the samples
-// into passes, and on every rerun, for every integrator, splats included (TESTING.md F4); an
+// into passes, and on every rerun, for every integrator, splats included (docs/TESTING.md); an
 // interrupted pass leaves no trace in the image.
 #include <thread>
 

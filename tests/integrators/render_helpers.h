@@ -71,7 +71,7 @@ inline Estimate region_estimate(const Scene& scene, const std::string& integrato
 }
 
 /// A closed cube [-1, 1]^3 whose six walls emit Le (both sides) and reflect rho, seen from inside:
-/// radiance Le * sum_{k=0..n} rho^k everywhere at max depth n (TESTING.md C1).
+/// radiance Le * sum_{k=0..n} rho^k everywhere at max depth n (docs/TESTING.md).
 inline std::string closed_emitting_box_json(float Le, float rho) {
     std::string quads;
     const float c[8][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {1, -1, 1}, {1, 1, 1}, {-1, 1, 1}};

@@ -1,4 +1,4 @@
-// Per-sample consistency of the light interface (TESTING.md A3): sample_Li's pdf equals pdf_Li for
+// Per-sample consistency of the light interface (docs/TESTING.md): sample_Li's pdf equals pdf_Li for
 // the same direction, its radiance equals L_emitted / Le_infinite there, sample_Le's densities equal
 // pdf_Le; plus the equirectangular convention, emission geometry of infinite lights, and degenerate
 // input that must give zero densities rather than NaN or Inf.

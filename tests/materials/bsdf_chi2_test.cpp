@@ -1,4 +1,4 @@
-// Chi-square tests of every non-delta BSDF's sample() against its pdf() (docs: TESTING.md A1), for
+// Chi-square tests of every non-delta BSDF's sample() against its pdf() (docs/TESTING.md), for
 // wo at cos(theta) in {0.999, 0.7, 0.2, 0.02}; Holm-corrected within each BSDF family at 0.01.
 // Negative controls: the same routine must reject a wrongly scaled, a wrongly shaped and a
 // mismatched-roughness density.

@@ -1,5 +1,5 @@
 // Consistency of sample() with eval() and pdf(), reciprocity and adjointness, robustness at grazing
-// angles, and energy bounds of every BSDF (TESTING.md A3, A4). Relative tolerances are float ones.
+// angles, and energy bounds of every BSDF (docs/TESTING.md). Relative tolerances are float ones.
 #include <gtest/gtest.h>
 
 #include "materials/bsdf_test_configs.h"

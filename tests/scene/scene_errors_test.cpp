@@ -1,5 +1,5 @@
 // Every class of scene-file error gives one message with file:line:col, the JSON path and what
-// was expected (TESTING.md E1), and no scene.
+// was expected (docs/TESTING.md), and no scene.
 #include <gtest/gtest.h>
 
 #include <filesystem>

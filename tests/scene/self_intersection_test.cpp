@@ -1,4 +1,4 @@
-// Rays spawned from a hit never hit the surface they leave (TESTING.md F). 1000 hit points, half
+// Rays spawned from a hit never hit the surface they leave (docs/TESTING.md). 1000 hit points, half
 // on a triangle and half on an analytic sphere, at distances from the origin spread log-uniformly
 // over 1e-8 .. 1e8, sizes up to 1e4 times smaller, randomly rotated; from each, 1000 rays in random
 // directions (spawn_ray) and 1000 shadow rays to random points (spawn_ray_to), both sides.
