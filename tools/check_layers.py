@@ -74,7 +74,7 @@ def includes_of(path):
 
 
 def check_tree(files_and_layers, src, layers):
-    """files_and_layers: (path, layer, description of where the layer came from)."""
+    """Errors for the includes of each (path, layer) that reach above that layer."""
     reach = allowed(layers)
     errors = []
     for path, layer in files_and_layers:
@@ -107,13 +107,24 @@ def check_src(root, layers):
 
 
 def test_folder_layers(root):
-    """tests/<folder> -> the library it links, from neu_add_test_folder(folder layer)."""
-    path = os.path.join(root, "tests", "CMakeLists.txt")
+    """tests/<folder> -> the library it links: neu_add_test_folder(folder layer) in
+    tests/CMakeLists.txt, or the neu_ library a folder's own CMakeLists.txt links (tests/fuzz)."""
+    tests = os.path.join(root, "tests")
+    path = os.path.join(tests, "CMakeLists.txt")
     if not os.path.isfile(path):
         return {}
     with open(path, encoding="utf-8") as f:
         text = f.read()
-    return dict(re.findall(r"^\s*neu_add_test_folder\(\s*(\S+)\s+(\S+)\s*\)", text, re.MULTILINE))
+    folders = dict(re.findall(r"^\s*neu_add_test_folder\(\s*(\S+)\s+(\S+)\s*\)", text, re.MULTILINE))
+    for folder in sorted(os.listdir(tests)):
+        own = os.path.join(tests, folder, "CMakeLists.txt")
+        if folder in folders or not os.path.isfile(own):
+            continue
+        with open(own, encoding="utf-8") as f:
+            linked = re.findall(r"target_link_libraries\([^)]*?\b(neu_\w+)", f.read())
+        if linked:
+            folders[folder] = linked[0]
+    return folders
 
 
 def check_tests(root, layers):
@@ -185,11 +196,13 @@ def self_test():
         write(bad, "src/integrators/path.h", "#pragma once\n")
         write(bad, "tests/io/obj_test.cpp", '#include "integrators/path.h"\n')
         write(bad, "src/CMakeLists.txt", "neu_layer(neu_film DIRS film DEPS neu_core)\n")
+        write(bad, "tests/fuzz/CMakeLists.txt", "target_link_libraries(fuzz_obj PRIVATE neu_io)\n")
+        write(bad, "tests/fuzz/fuzz_obj.cpp", '#include "integrators/path.h"\n')
 
         if run(clean):
             failures.append("clean tree rejected: " + "; ".join(run(clean)))
         found = run(bad)
-        for needle in ("obj.cpp:1", "obj_test.cpp:1", "neu_film links"):
+        for needle in ("obj.cpp:1", "obj_test.cpp:1", "fuzz_obj.cpp:1", "neu_film links"):
             if not any(needle in e for e in found):
                 failures.append(f"not rejected: {needle} (got: {found})")
         # A folder the table does not know is an error, not silently unchecked.
