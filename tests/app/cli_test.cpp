@@ -266,7 +266,7 @@ TEST(Cli, InfoSaysWhatEmbreeDoesNotTell) {
     EXPECT_TRUE(std::regex_match(lines[9], embree)) << lines[9];
 }
 
-// Floating-point traps on (TESTING.md E): the analytic and Cornell scenes render with every
+// Floating-point traps on (docs/TESTING.md): the analytic and Cornell scenes render with every
 // integrator and structure without one invalid operation, division by zero or overflow, and
 // without rejected samples. A trap would end the process with SIGFPE.
 TEST(Cli, FpTrapsStayQuietOnTheAnalyticScenes) {
@@ -424,4 +424,22 @@ TEST(Cli, AovLayersOfAPlaneFacingTheCamera) {
     // Without --aov an EXR has only R, G, B.
     ASSERT_EQ(run("render " + scene.string() + " -o " + out.string() + " -q").code, 0);
     EXPECT_EQ(neumann::test::read_exr_channels(out.string()).channels.size(), 3u);
+}
+
+TEST(Cli, StrategyImagesThatCannotBeWrittenAreWarnedAbout) {
+    // Every strategy image's name taken by a folder: each write fails, the render does not.
+    const fs::path dir = scratch("strategies_blocked");
+    for (int s = 0; s <= 4; ++s)
+        for (int t = 0; t <= 4; ++t)
+            for (const char* kind : {"weighted", "unweighted"})
+                fs::create_directories(dir / ("s" + std::to_string(s) + "_t" + std::to_string(t) + "_" + kind + ".exr"));
+    const fs::path out = scratch("strategies_blocked.exr");
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() +
+                   " --integrator bdpt --spp 1 --max-depth 3 --resolution 16x12 -q --write-strategies " + dir.string());
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("neumann: warning: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("strategies_blocked/s"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::exists(out));
+    fs::remove_all(dir);
+    fs::remove(out);
 }
