@@ -1,5 +1,5 @@
-// Bidirectional path tracing: subpath generation, the four kinds of connection (s = 0, s = 1,
-// t = 1, s, t >= 2) and the MIS weight walk over stored densities (Veach 1997, 10.2-10.4;
+// Bidirectional path tracing: the four kinds of connection (s = 0, s = 1, t = 1, s, t >= 2) on
+// the subpaths of subpath.h, and the MIS weight walk over stored densities (Veach 1997, 10.2-10.4;
 // pbrt-v3 16.3.2-16.3.4). Equation numbers refer to docs/bdpt.md.
 #include "integrators/bdpt.h"
 
@@ -11,151 +11,6 @@
 #include "integrators/splat_recorder.h"
 
 namespace neumann {
-
-namespace {
-
-Transport other(Transport m) { return m == Transport::Radiance ? Transport::Importance : Transport::Radiance; }
-
-float scene_radius(const Scene& scene) {
-    Bounds3f b = scene.bounds();
-    return std::max(length(b.hi - b.lo) * 0.5f, 1e-3f);
-}
-
-// Shadow ray between two vertices (either may be the camera, a light or an infinite light).
-bool unoccluded(const Scene& scene, const PathVertex& a, const PathVertex& b, uint64_t& rays) {
-    ++rays;
-    const PathVertex& from = a.type == VertexType::Surface ? a : b;
-    const PathVertex& to = a.type == VertexType::Surface ? b : a;
-    if (from.type != VertexType::Surface) {
-        // Neither is a surface (cannot happen for the strategies used: s + t >= 3).
-        Ray r{from.p, normalize(to.p - from.p)};
-        r.tmax = length(to.p - from.p) * (1 - 1e-4f);
-        return !scene.occluded(r);
-    }
-    Ray r = to.infinite ? spawn_ray(from.hit, -to.ng) : spawn_ray_to(from.hit, to.p);
-    if (to.type == VertexType::Surface) {
-        // Stop short of the far surface by its own error bound as well as by the relative margin.
-        float d = length(to.p - r.o);
-        float margin = (dot(abs(to.ng), to.hit.p_error) + max_component(to.hit.p_error)) * 2;
-        if (d > 0) r.tmax = std::min(r.tmax, std::max(0.0f, 1 - margin / d));
-    }
-    return !scene.occluded(r);
-}
-
-bool drops_correction(const BdptTestHooks* hooks) { return hooks && hooks->drop_shading_normal_correction; }
-
-// f |cos| at a light-subpath vertex toward `next`; the test hook takes the adjoint factor of
-// shading normals (eq. 19) back out.
-Spectrum importance_f(const PathVertex& v, const PathVertex& next, const BdptTestHooks* hooks) {
-    Spectrum f = vertex_f(v, next, Transport::Importance);
-    if (!drops_correction(hooks) || f.is_black()) return f;
-    Vec3f wi = next.infinite ? -next.ng : normalize(next.p - v.p);
-    return f / v.bsdf->adjoint_correction(v.wo, wi, Transport::Importance);
-}
-
-}  // namespace
-
-int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
-                Transport mode, PathVertex* path, uint64_t& rays, const BdptTestHooks* hooks) {
-    if (max_vertices <= 0) return 0;
-    int n = 0;
-    float pdf_fwd = pdf_w;
-    for (;;) {
-        SurfaceHit hit;
-        ++rays;
-        PathVertex& prev = path[n - 1];
-        if (!scene.intersect(ray, hit)) {
-            if (mode == Transport::Radiance) {
-                // Escaped: a vertex on "the" infinite light (all of them together), eq. (10).
-                PathVertex& v = path[n];
-                v = PathVertex{};
-                v.type = VertexType::Light;
-                v.infinite = true;
-                v.ng = -ray.d;
-                v.p = ray.o + ray.d * (4 * scene_radius(scene));
-                v.beta = beta;
-                v.pdf_fwd = pdf_fwd;  // solid angle (convert_density toward an infinite vertex)
-                ++n;
-            }
-            break;
-        }
-        PathVertex& v = path[n];
-        v = make_surface_vertex(scene, hit, ray.d, beta);
-        v.pdf_fwd = convert_density(prev, pdf_fwd, v);
-        if (++n >= max_vertices) break;
-        float u_lobe = sampler.get_1d();
-        Vec2f u = sampler.get_2d();
-        auto bs = v.bsdf->sample(v.wo, u_lobe, u, mode);
-        if (!bs) break;
-        if (mode == Transport::Importance && drops_correction(hooks))
-            bs->weight = bs->weight / v.bsdf->adjoint_correction(v.wo, bs->wi, mode);
-        beta *= bs->weight;
-        pdf_fwd = bs->pdf;
-        float pdf_rev = v.bsdf->pdf(bs->wi, v.wo, other(mode));
-        if (bs->is_delta) {
-            v.delta = true;
-            pdf_fwd = pdf_rev = 0;
-        }
-        prev.pdf_rev = convert_density(v, pdf_rev, prev);
-        if (beta.is_black() || !beta.is_valid()) break;
-        ray = spawn_ray(hit, bs->wi);
-    }
-    return n;
-}
-
-int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler, int max_vertices, PathVertex* path,
-                            uint64_t& rays) {
-    if (max_vertices <= 0) return 0;
-    // The ray was generated with density proportional to the pixel's importance: beta = We / pdf = 1.
-    path[0] = make_camera_vertex(ray.o, Spectrum(1.0f));
-    float pdf_pos = 0, pdf_dir = 0;
-    scene.camera.pdf_We(ray.d, pdf_pos, pdf_dir);
-    path[0].pdf_fwd = pdf_pos;
-    return random_walk(scene, ray, sampler, Spectrum(1.0f), pdf_dir, max_vertices - 1, Transport::Radiance, path + 1,
-                       rays) + 1;
-}
-
-int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
-                           const BdptTestHooks* hooks) {
-    if (max_vertices <= 0 || scene.light_sampler.size() == 0) return 0;
-    float u_light = sampler.get_1d();
-    Vec2f u_pos = sampler.get_2d(), u_dir = sampler.get_2d();
-    float pick = 0;
-    int li = scene.light_sampler.sample(u_light, pick);
-    if (li < 0 || !(pick > 0)) return 0;
-    const Light& light = scene.lights[size_t(li)];
-    EmitSample e = sample_Le(light, u_pos, u_dir);
-    if (!(e.pdf_pos_a > 0) || !(e.pdf_dir_w > 0) || e.Le.is_black()) return 0;
-    PathVertex& v0 = path[0];
-    v0 = PathVertex{};
-    v0.type = VertexType::Light;
-    v0.p = e.ray.o;
-    v0.ng = e.n_light;
-    v0.light = li;
-    v0.infinite = is_infinite_light(light);
-    v0.beta = e.Le / (pick * e.pdf_pos_a);
-    v0.pdf_fwd = pick * e.pdf_pos_a;
-    // Point and spot lights have no surface: no cosine at the origin.
-    float cos_l = e.n_light == Vec3f(0) ? 1.0f : std::abs(dot(e.n_light, e.ray.d));
-    Spectrum beta = e.Le * (cos_l / (pick * e.pdf_pos_a * e.pdf_dir_w));
-    Ray ray = e.ray;
-    if (!v0.infinite && !(e.n_light == Vec3f(0))) {
-        // The origin lies on the emitting surface: step off it as spawned rays do, with a bound on
-        // the rounding of an interpolated point, or the walk would find the emitter itself at t = 0.
-        Vec3f p_error = abs(ray.o) * gamma_bound(16) + Vec3f(1e-30f);
-        ray.o = offset_ray_origin(ray.o, p_error, e.n_light, ray.d);
-    }
-    int n = random_walk(scene, ray, sampler, beta, e.pdf_dir_w, max_vertices - 1, Transport::Importance, path + 1, rays,
-                        hooks) + 1;
-    if (v0.infinite) {
-        // For infinite lights the roles swap: the "position" is the direction (solid angle, over all
-        // infinite lights), the "direction" the point on the disk, whose planar density becomes an
-        // area density at the first hit through its cosine (eq. 11).
-        if (n > 1) path[1].pdf_fwd = e.pdf_pos_a * (path[1].on_surface() ? std::abs(dot(e.ray.d, path[1].ng)) : 1.0f);
-        v0.pdf_fwd = infinite_light_density(scene, -e.ray.d);
-    }
-    return n;
-}
 
 float mis_weight(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera,
                  const PathVertex* sampled, int s, int t, float power, const BdptTestHooks* hooks) {
@@ -263,13 +118,8 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         const PathVertex& qs = light[size_t(s - 1)];
         if (!qs.connectible() || qs.type != VertexType::Surface) return {};
         Vec2f u{rng.next_float(), rng.next_float()};
-        auto cs = scene.camera.sample_Wi(qs.p, u);
-        if (!cs || !(cs->pdf_w > 0)) return {};
-        sampled = make_camera_vertex(cs->p_lens, cs->importance / cs->pdf_w);
+        L = connect_to_camera(scene, qs, u, sampled, raster, rays, hooks);
         has_sampled = true;
-        L = qs.beta * importance_f(qs, sampled, hooks) * sampled.beta;
-        if (L.is_black() || !unoccluded(scene, qs, sampled, rays)) return {};
-        raster = cs->raster;
     } else if (s == 1) {
         // Next-event estimation: a fresh point on a light chosen by power (eq. 12 with sample_Li).
         const PathVertex& pt = camera[size_t(t - 1)];
@@ -294,15 +144,8 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         L = pt.beta * vertex_f(pt, sampled, Transport::Radiance) * sampled.beta;
         if (L.is_black() || !unoccluded(scene, pt, sampled, rays)) return {};
     } else {
-        // Both subpaths end on surfaces: join them with the geometry term 1 / d^2 (the cosines are
-        // in the BSDF evaluations).
-        const PathVertex& qs = light[size_t(s - 1)];
-        const PathVertex& pt = camera[size_t(t - 1)];
-        if (!qs.connectible() || !pt.connectible()) return {};
-        float d2 = distance_squared(qs.p, pt.p);
-        if (!(d2 > 0)) return {};
-        L = qs.beta * importance_f(qs, pt, hooks) * vertex_f(pt, qs, Transport::Radiance) * pt.beta / d2;
-        if (L.is_black() || !unoccluded(scene, qs, pt, rays)) return {};
+        // Both subpaths end on surfaces.
+        L = connect_vertices(scene, light[size_t(s - 1)], camera[size_t(t - 1)], rays, hooks);
     }
     if (L.is_black()) return {};
     if (!weighted) { weight = 1; return L; }

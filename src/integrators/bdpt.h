@@ -6,29 +6,16 @@
 #include <memory>
 #include <span>
 #include <vector>
-#include "integrators/path_vertex.h"
 #include "integrators/pixel_integrator.h"
+#include "integrators/subpath.h"
 
 namespace neumann {
 
 /// Deliberate defects for negative-control tests only (never reachable from the command line).
-struct BdptTestHooks {
+struct BdptTestHooks : SubpathTestHooks {
     float light_side_mis_power = 0;  // > 0: exponent used for the light half of the MIS ratios
     float splat_scale = 1;           // multiplies every splat (t = 1 contributions)
-    bool drop_shading_normal_correction = false;  // light subpaths without the adjoint factor (eq. 19)
 };
-
-/// Walks from `ray` (the direction sampled with solid-angle density pdf_w at path[-1]) and appends
-/// up to max_vertices vertices to path, storing forward and reverse densities; returns how many.
-/// In radiance mode a ray that leaves the scene adds an infinite light vertex.
-int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
-                Transport mode, PathVertex* path, uint64_t& rays, const BdptTestHooks* hooks = nullptr);
-/// Camera subpath: the lens vertex and up to max_vertices - 1 more.
-int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler, int max_vertices, PathVertex* path,
-                            uint64_t& rays);
-/// Light subpath: a light chosen by power, a point and direction from sample_Le, then a walk.
-int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
-                           const BdptTestHooks* hooks = nullptr);
 
 /// MIS weight of strategy (s, t) for the path made of light[0..s) and camera[0..t); `sampled`
 /// replaces light[0] (s = 1) or camera[0] (t = 1) when that vertex was resampled by the connection.

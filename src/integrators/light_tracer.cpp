@@ -15,11 +15,13 @@ Spectrum LightTracerIntegrator::sample_pixel(int x, int y, int index, Sampler& s
     const int nl = generate_light_subpath(scene, sampler, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
     Pcg32 rng = Pcg32::stream(hash_combine(ctx.options.seed, 0x6c74636f6e6eull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),
                               uint64_t(uint32_t(index)));
-    std::span<const PathVertex> lig(light_buf.data(), size_t(nl));
     for (int s = 2; s <= nl; ++s) {
+        const PathVertex& qs = light_buf[size_t(s - 1)];
+        if (!qs.connectible()) continue;  // no lens point drawn for it
         Vec2f raster;
-        float w = 0;
-        Spectrum c = connect_bdpt(scene, lig, {}, s, 1, rng, raster, w, ctx.counters.rays, &test_hooks, false);
+        PathVertex lens;
+        Vec2f u{rng.next_float(), rng.next_float()};
+        Spectrum c = connect_to_camera(scene, qs, u, lens, raster, ctx.counters.rays, &test_hooks);
         if (c.is_black()) continue;
         if (!c.is_valid()) { ++ctx.counters.invalid; continue; }
         ctx.splats.add(raster, c * test_hooks.splat_scale);

@@ -3,14 +3,20 @@
 // 1997, 10.2 with t = 1 only; pbrt-v3 16.3). It sees neither emitters directly nor anything
 // reached from a pinhole camera through a delta BSDF. docs/bdpt.md.
 #pragma once
-#include "integrators/bdpt.h"
+#include "integrators/pixel_integrator.h"
+#include "integrators/subpath.h"
 
 namespace neumann {
+
+/// Deliberate defects for negative-control tests only.
+struct LightTracerTestHooks : SubpathTestHooks {
+    float splat_scale = 1;  // multiplies every splat
+};
 
 class LightTracerIntegrator : public PixelIntegrator {
   public:
     const char* name() const override { return "light"; }
-    BdptTestHooks test_hooks;  // splat_scale and drop_shading_normal_correction are read
+    LightTracerTestHooks test_hooks;
 
   protected:
     Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override { return {}; }
