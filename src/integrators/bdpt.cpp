@@ -8,6 +8,7 @@
 #include "film/film.h"
 #include "film/filter.h"
 #include "film/io/image_io.h"
+#include "integrators/direct_light.h"
 #include "integrators/splat_recorder.h"
 
 namespace neumann {
@@ -121,22 +122,21 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         L = connect_to_camera(scene, qs, u, sampled, raster, rays, hooks);
         has_sampled = true;
     } else if (s == 1) {
-        // Next-event estimation: a fresh point on a light chosen by power (eq. 12 with sample_Li).
+        // Next-event estimation: a fresh point on a light chosen by power (eq. 12 with sample_Li),
+        // chosen as the path tracer chooses it; its f, visibility and weight are BDPT's.
         const PathVertex& pt = camera[size_t(t - 1)];
         if (!pt.connectible() || pt.type != VertexType::Surface) return {};
-        float pick = 0;
         float u_light = rng.next_float();
         Vec2f u{rng.next_float(), rng.next_float()};
-        int li = scene.light_sampler.sample(u_light, pick);
-        if (li < 0 || !(pick > 0)) return {};
-        const Light& lt = scene.lights[size_t(li)];
-        LightSample ls = sample_Li(lt, pt.p, u);
-        if (!(ls.pdf_w > 0) || ls.radiance.is_black()) return {};
+        int li;
+        float pick;
+        const LightSample ls = sample_light(scene, pt.p, u_light, u, li, pick);
+        if (!usable(ls)) return {};
         sampled.type = VertexType::Light;
         sampled.p = ls.p_light;
         sampled.ng = ls.n_light;
         sampled.light = li;
-        sampled.infinite = is_infinite_light(lt);
+        sampled.infinite = is_infinite_light(scene.lights[size_t(li)]);
         if (sampled.infinite) sampled.ng = -ls.wi;
         sampled.beta = ls.radiance / (ls.pdf_w * pick);
         sampled.pdf_fwd = pdf_light_origin(scene, sampled, pt);

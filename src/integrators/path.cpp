@@ -2,7 +2,7 @@
 // (power heuristic), and Russian roulette (Veach 1997, ch. 9; pbrt-v4 13.4). docs/integrators.md.
 #include "integrators/path.h"
 
-#include "integrators/surface.h"
+#include "integrators/direct_light.h"
 
 namespace neumann {
 
@@ -50,26 +50,9 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
 
         // ---- next-event estimation
         if (!bsdf.is_delta() && scene.light_sampler.size() > 0) {
-            float pick_prob;
             float u_light = sampler.get_1d();
             Vec2f u_pos = sampler.get_2d();
-            int li = scene.light_sampler.sample(u_light, pick_prob);
-            if (li >= 0 && pick_prob > 0) {
-                const Light& light = scene.lights[size_t(li)];
-                LightSample ls = sample_Li(light, hit.p, u_pos);
-                if (ls.pdf_w > 0 && !ls.radiance.is_black()) {
-                    Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
-                    if (!f.is_black()) {
-                        Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
-                        ++counters.rays;
-                        if (!scene.occluded(shadow)) {
-                            float light_pdf = ls.pdf_w * pick_prob;
-                            float w = ls.is_delta ? 1.0f : power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi, Transport::Radiance));
-                            L += beta * f * ls.radiance * (w / light_pdf);
-                        }
-                    }
-                }
-            }
+            add_direct_light(scene, hit, bsdf, wo, beta, u_light, u_pos, L, counters.rays);
         } else {
             // Keep the sample dimensions aligned whatever the BSDF.
             sampler.get_1d();
