@@ -10,6 +10,7 @@
 #include "film/io/image_io.h"
 #include "integrators/direct_light.h"
 #include "integrators/splat_recorder.h"
+#include "samplers/pss_sampler.h"
 
 namespace neumann {
 
@@ -101,8 +102,9 @@ std::vector<float> strategy_weights(const Scene& scene, std::span<const PathVert
     return weights;
 }
 
+template <SampleStream Connection>
 Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera, int s,
-                      int t, Pcg32& rng, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks,
+                      int t, Connection& connection, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks,
                       bool weighted) {
     weight = 0;
     if (t > 1 && s != 0 && camera[size_t(t - 1)].type == VertexType::Light) return {};
@@ -118,7 +120,7 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         // Connect the light subpath to a point on the lens and splat (eq. 13).
         const PathVertex& qs = light[size_t(s - 1)];
         if (!qs.connectible() || qs.type != VertexType::Surface) return {};
-        Vec2f u{rng.next_float(), rng.next_float()};
+        Vec2f u = connection.get_2d();
         L = connect_to_camera(scene, qs, u, sampled, raster, rays, hooks);
         has_sampled = true;
     } else if (s == 1) {
@@ -126,8 +128,8 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
         // chosen as the path tracer chooses it; its f, visibility and weight are BDPT's.
         const PathVertex& pt = camera[size_t(t - 1)];
         if (!pt.connectible() || pt.type != VertexType::Surface) return {};
-        float u_light = rng.next_float();
-        Vec2f u{rng.next_float(), rng.next_float()};
+        float u_light = connection.get_1d();
+        Vec2f u = connection.get_2d();
         int li;
         float pick;
         const LightSample ls = sample_light(scene, pt.p, u_light, u, li, pick);
@@ -153,6 +155,11 @@ Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std
                         hooks);
     return L;
 }
+
+template Spectrum connect_bdpt<RngStream>(const Scene&, std::span<const PathVertex>, std::span<const PathVertex>, int,
+                                         int, RngStream&, Vec2f&, float&, uint64_t&, const BdptTestHooks*, bool);
+template Spectrum connect_bdpt<PssSampler>(const Scene&, std::span<const PathVertex>, std::span<const PathVertex>, int,
+                                          int, PssSampler&, Vec2f&, float&, uint64_t&, const BdptTestHooks*, bool);
 
 // ---------------------------------------------------------------------------------------------
 // The integrator
@@ -202,15 +209,19 @@ Spectrum BdptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
     Vec2f offset = ctx.filter.sample_offset(sampler.get_pixel_2d());
     Vec2f lens = sampler.get_2d();
     Ray ray = scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
-    const int nc = generate_camera_subpath(scene, ray, sampler, max_depth + 2, cam_buf.data(), ctx.counters.rays);
-
+    // The sample's three streams: the pixel sampler for the camera subpath (used as the path tracer
+    // uses it), a sampler keyed by the same (pixel, index) and a derived seed for the light
+    // subpath, so it does not depend on the camera path's length, and a keyed Pcg32 for the
+    // connections' lens and light points.
     Sampler light_sampler(scene.settings.sampler, ctx.sampler_spp, light_path_seed(ctx.options.seed));
     light_sampler.start_pixel_sample(x, y, index);
-    const int nl = generate_light_subpath(scene, light_sampler, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
+    RngStream connection{Pcg32::stream(hash_combine(ctx.options.seed, 0x636f6e6e656374ull),
+                                       (uint64_t(uint32_t(y)) << 32) | uint32_t(x), uint64_t(uint32_t(index)))};
+    SampleStreams streams{sampler, light_sampler, connection};
+    const int nc = generate_camera_subpath(scene, ray, streams.camera, max_depth + 2, cam_buf.data(), ctx.counters.rays);
+    const int nl =
+        generate_light_subpath(scene, streams.light, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
 
-    // Connection numbers (lens and light points) from a stream keyed by the same sample.
-    Pcg32 rng = Pcg32::stream(hash_combine(ctx.options.seed, 0x636f6e6e656374ull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),
-                              uint64_t(uint32_t(index)));
     std::span<const PathVertex> cam(cam_buf.data(), size_t(nc)), lig(light_buf.data(), size_t(nl));
     const Vec2f pixel_centre{float(x) + 0.5f, float(y) + 0.5f};
     Spectrum L;
@@ -220,7 +231,7 @@ Spectrum BdptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
             if ((s == 1 && t == 1) || depth < 0 || depth > max_depth) continue;
             Vec2f raster;
             float w = 0;
-            Spectrum c = connect_bdpt(scene, lig, cam, s, t, rng, raster, w, ctx.counters.rays, &test_hooks);
+            Spectrum c = connect_bdpt(scene, lig, cam, s, t, streams.connection, raster, w, ctx.counters.rays, &test_hooks);
             if (c.is_black()) continue;
             Spectrum cw = c * w;
             if (!cw.is_valid() || !c.is_valid()) { ++ctx.counters.invalid; continue; }

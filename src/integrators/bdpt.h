@@ -31,9 +31,11 @@ std::vector<float> strategy_weights(const Scene& scene, std::span<const PathVert
 
 /// Unweighted contribution of strategy (s, t); weight receives its MIS weight and raster the film
 /// position for t = 1. Zero when the strategy does not apply or the connection is blocked.
-/// weighted = false skips the MIS computation (weight = 1), as light tracing alone needs.
+/// weighted = false skips the MIS computation (weight = 1). The lens and light points are drawn
+/// from `connection` (instantiated for RngStream and PssSampler).
+template <SampleStream Connection>
 Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera, int s,
-                      int t, Pcg32& rng, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks = nullptr,
+                      int t, Connection& connection, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks = nullptr,
                       bool weighted = true);
 
 /// One (s, t) strategy's image, weighted by MIS and unweighted (each alone estimates the paths of

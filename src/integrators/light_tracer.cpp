@@ -13,14 +13,15 @@ Spectrum LightTracerIntegrator::sample_pixel(int x, int y, int index, Sampler& s
     if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));
     // The light path is keyed by (seed, pass, path index); the pixel sampler is exactly that key.
     const int nl = generate_light_subpath(scene, sampler, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
-    Pcg32 rng = Pcg32::stream(hash_combine(ctx.options.seed, 0x6c74636f6e6eull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),
-                              uint64_t(uint32_t(index)));
+    // Lens points come from a stream of their own, keyed by the same (pass, path index).
+    RngStream connection{Pcg32::stream(hash_combine(ctx.options.seed, 0x6c74636f6e6eull),
+                                       (uint64_t(uint32_t(y)) << 32) | uint32_t(x), uint64_t(uint32_t(index)))};
     for (int s = 2; s <= nl; ++s) {
         const PathVertex& qs = light_buf[size_t(s - 1)];
         if (!qs.connectible()) continue;  // no lens point drawn for it
         Vec2f raster;
         PathVertex lens;
-        Vec2f u{rng.next_float(), rng.next_float()};
+        Vec2f u = connection.get_2d();
         Spectrum c = connect_to_camera(scene, qs, u, lens, raster, ctx.counters.rays, &test_hooks);
         if (c.is_black()) continue;
         if (!c.is_valid()) { ++ctx.counters.invalid; continue; }

@@ -2,6 +2,9 @@
 // pbrt-v3 16.3.2). Equation numbers refer to docs/bdpt.md.
 #include "integrators/subpath.h"
 
+#include "samplers/pss_sampler.h"
+#include "samplers/sampler.h"
+
 namespace neumann {
 
 namespace {
@@ -45,7 +48,8 @@ Spectrum importance_f(const PathVertex& v, const PathVertex& next, const Subpath
 }
 
 
-int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
+template <SampleStream Stream>
+int random_walk(const Scene& scene, Ray ray, Stream& sampler, Spectrum beta, float pdf_w, int max_vertices,
                 Transport mode, PathVertex* path, uint64_t& rays, const SubpathTestHooks* hooks) {
     if (max_vertices <= 0) return 0;
     int n = 0;
@@ -93,7 +97,8 @@ int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, fl
     return n;
 }
 
-int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler, int max_vertices, PathVertex* path,
+template <SampleStream Stream>
+int generate_camera_subpath(const Scene& scene, const Ray& ray, Stream& sampler, int max_vertices, PathVertex* path,
                             uint64_t& rays) {
     if (max_vertices <= 0) return 0;
     // The ray was generated with density proportional to the pixel's importance: beta = We / pdf = 1.
@@ -105,7 +110,8 @@ int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler
                        rays) + 1;
 }
 
-int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
+template <SampleStream Stream>
+int generate_light_subpath(const Scene& scene, Stream& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
                            const SubpathTestHooks* hooks) {
     if (max_vertices <= 0 || scene.light_sampler.size() == 0) return 0;
     float u_light = sampler.get_1d();
@@ -146,5 +152,16 @@ int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertice
     }
     return n;
 }
+
+// The stream types the integrators and tests drive the walks with.
+#define NEU_SUBPATH_FOR(S)                                                                                      \
+    template int random_walk<S>(const Scene&, Ray, S&, Spectrum, float, int, Transport, PathVertex*, uint64_t&, \
+                                const SubpathTestHooks*);                                                       \
+    template int generate_camera_subpath<S>(const Scene&, const Ray&, S&, int, PathVertex*, uint64_t&);          \
+    template int generate_light_subpath<S>(const Scene&, S&, int, PathVertex*, uint64_t&, const SubpathTestHooks*);
+NEU_SUBPATH_FOR(Sampler)
+NEU_SUBPATH_FOR(RngStream)
+NEU_SUBPATH_FOR(PssSampler)
+#undef NEU_SUBPATH_FOR
 
 }  // namespace neumann

@@ -3,7 +3,7 @@
 // BDPT build on them (and later VCM, MLT and many-light methods). docs/bdpt.md.
 #pragma once
 #include "integrators/path_vertex.h"
-#include "samplers/sampler.h"
+#include "integrators/sample_streams.h"
 
 namespace neumann {
 
@@ -15,14 +15,18 @@ struct SubpathTestHooks {
 
 /// Walks from `ray` (the direction sampled with solid-angle density pdf_w at path[-1]) and appends
 /// up to max_vertices vertices to path, storing forward and reverse densities; returns how many.
-/// In radiance mode a ray that leaves the scene adds an infinite light vertex.
-int random_walk(const Scene& scene, Ray ray, Sampler& sampler, Spectrum beta, float pdf_w, int max_vertices,
+/// In radiance mode a ray that leaves the scene adds an infinite light vertex. Each walk is
+/// instantiated in subpath.cpp for the stream types in use (Sampler, RngStream, PssSampler).
+template <SampleStream Stream>
+int random_walk(const Scene& scene, Ray ray, Stream& stream, Spectrum beta, float pdf_w, int max_vertices,
                 Transport mode, PathVertex* path, uint64_t& rays, const SubpathTestHooks* hooks = nullptr);
 /// Camera subpath: the lens vertex and up to max_vertices - 1 more.
-int generate_camera_subpath(const Scene& scene, const Ray& ray, Sampler& sampler, int max_vertices, PathVertex* path,
+template <SampleStream Stream>
+int generate_camera_subpath(const Scene& scene, const Ray& ray, Stream& stream, int max_vertices, PathVertex* path,
                             uint64_t& rays);
 /// Light subpath: a light chosen by power, a point and direction from sample_Le, then a walk.
-int generate_light_subpath(const Scene& scene, Sampler& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
+template <SampleStream Stream>
+int generate_light_subpath(const Scene& scene, Stream& stream, int max_vertices, PathVertex* path, uint64_t& rays,
                            const SubpathTestHooks* hooks = nullptr);
 
 /// Shadow ray between two vertices (either may be the camera, a light or an infinite light);

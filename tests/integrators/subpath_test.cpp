@@ -1,8 +1,9 @@
 // The connection of two subpath vertices against its closed form: between points on two facing
 // diffuse planes, beta_q (a_q / pi) cos_q cos_p / d^2 (a_p / pi) beta_p, and zero behind a blocker.
-#include "render_helpers.h"
+#include "bdpt_helpers.h"
 
 #include "integrators/subpath.h"
+#include "samplers/pss_sampler.h"
 
 using namespace neumann;
 using namespace neumann::test;
@@ -59,4 +60,83 @@ TEST(Subpath, BlockedConnectionIsZero) {
     uint64_t rays = 0;
     EXPECT_TRUE(connect_vertices(*scene, qs, pt, rays).is_black());
     EXPECT_EQ(rays, 1u);
+}
+
+// ---- Primary-sample-space streams drive the same walks: replayed, a path comes back bit for bit;
+// one number changed, it changes.
+
+namespace {
+
+bool same_vertices(const std::vector<PathVertex>& a, const std::vector<PathVertex>& b, int n) {
+    for (int i = 0; i < n; ++i) {
+        const PathVertex &u = a[size_t(i)], &v = b[size_t(i)];
+        if (!(u.p == v.p) || u.pdf_fwd != v.pdf_fwd || u.pdf_rev != v.pdf_rev) return false;
+        for (int c = 0; c < 3; ++c)
+            if (u.beta[c] != v.beta[c]) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST(Subpath, PssLightSubpathReplaysExactlyAndChangesWhenMutated) {
+    auto scene = scene_from_json(small_cornell("area"));
+    ASSERT_TRUE(scene);
+    int checked = 0;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+        PssSampler pss(seed);
+        std::vector<PathVertex> a(8), b(8), c(8);
+        uint64_t rays = 0;
+        const int na = generate_light_subpath(*scene, pss, 8, a.data(), rays);
+        if (na < 3) continue;
+        const size_t used = pss.size();
+        pss.start();
+        const int nb = generate_light_subpath(*scene, pss, 8, b.data(), rays);
+        ASSERT_EQ(na, nb);
+        EXPECT_EQ(pss.size(), used) << "a replay draws no new numbers";
+        EXPECT_TRUE(same_vertices(a, b, na)) << "seed " << seed;
+        // Number 3 is the first of the emitted direction (after the light choice and the point).
+        pss.set(3, pss.value(3) < 0.5f ? pss.value(3) + 0.4f : pss.value(3) - 0.4f);
+        pss.start();
+        const int nc = generate_light_subpath(*scene, pss, 8, c.data(), rays);
+        EXPECT_TRUE(a[0].p == c[0].p) << "the light point does not depend on the direction";
+        EXPECT_FALSE(same_vertices(a, c, std::min(na, nc))) << "seed " << seed << ": the mutation changed nothing";
+        ++checked;
+    }
+    EXPECT_GT(checked, 10);
+}
+
+TEST(Subpath, BdptSampleFromPssStreamsReplaysExactly) {
+    auto scene = scene_from_json(small_cornell("area"));
+    ASSERT_TRUE(scene);
+    auto bdpt_sample = [&](PssStreams& pss) {
+        pss.start();
+        SampleStreams streams{pss.camera, pss.light, pss.connection};
+        std::vector<PathVertex> cam(7), lig(6);
+        uint64_t rays = 0;
+        const Vec2f film = streams.camera.get_2d();
+        Ray ray = scene->camera.generate_ray({film.x * 24, film.y * 24}, streams.camera.get_2d());
+        const int nc = generate_camera_subpath(*scene, ray, streams.camera, 7, cam.data(), rays);
+        const int nl = generate_light_subpath(*scene, streams.light, 6, lig.data(), rays);
+        std::vector<float> out;
+        for (int t = 1; t <= nc; ++t)
+            for (int s = 0; s <= nl; ++s) {
+                if ((s == 1 && t == 1) || s + t < 2) continue;
+                Vec2f raster;
+                float w = 0;
+                Spectrum L = connect_bdpt(*scene, std::span<const PathVertex>(lig.data(), size_t(nl)),
+                                          std::span<const PathVertex>(cam.data(), size_t(nc)), s, t, streams.connection,
+                                          raster, w, rays);
+                out.push_back(L[0] * w);
+            }
+        return out;
+    };
+    int nonzero = 0;
+    for (uint64_t seed = 1; seed <= 20; ++seed) {
+        PssStreams pss(seed);
+        std::vector<float> first = bdpt_sample(pss), again = bdpt_sample(pss);
+        EXPECT_EQ(first, again) << "seed " << seed;
+        for (float v : first) nonzero += v > 0;
+    }
+    EXPECT_GT(nonzero, 10) << "too few contributions to be a test";
 }
