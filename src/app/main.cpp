@@ -98,8 +98,11 @@ int main(int argc, char** argv) {
     render->add_option("--accel", args.accel, "Acceleration structure: bvh, bvh-sbvh, kdtree, embree, bruteforce");
     render->add_option("--sampler", args.sampler, "Sampler: independent, stratified, sobol");
     render->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
+    render->add_option("--param", args.params,
+                       "Integrator parameter NAME=VALUE (repeatable; `neumann info --integrators` lists them)");
     render->add_option("--write-strategies", args.write_strategies,
-                       "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder");
+                       "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder "
+                       "(--param write_strategies=DIR)");
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
     bool fp_traps = false;
     render->add_flag("--fp-traps", fp_traps,
@@ -107,8 +110,9 @@ int main(int argc, char** argv) {
                      "(also NEUMANN_FP_TRAPS=1)");
 
     InfoArgs info_args;
-    auto* info = app.add_subcommand("info", "Describe a scene: shapes, triangles, lights, materials, bounds");
-    info->add_option("scene", info_args.scene, "Scene file (JSON)")->required();
+    auto* info = app.add_subcommand("info", "Describe a scene (shapes, triangles, lights, materials, bounds) or the integrators");
+    info->add_option("scene", info_args.scene, "Scene file (JSON)");
+    info->add_flag("--integrators", info_args.integrators, "List every integrator with its parameters, types, defaults and ranges");
     info->add_option("--accel", info_args.accel, "Acceleration structure to build and time");
 
     try {

@@ -18,6 +18,7 @@
 #include "film/io/image_io.h"
 #include "film/tonemap.h"
 #include "integrators/integrator.h"
+#include "integrators/registry.h"
 #include "scene/loaders/json.h"
 #include "scene/scene_loader.h"
 
@@ -97,6 +98,48 @@ bool write_text_atomically(const std::string& path, const std::string& text, std
     return true;
 }
 
+/// The parameters of the integrator that will run. A scene's integrator block is always checked
+/// against the declaration of its own "type" (a typo is an error whatever the command line says);
+/// its values are used only when that type runs, and ignored with a warning when --integrator
+/// picks another (as pbrt-v4 and Mitsuba use a block for its own type only). --param values come
+/// last and are checked against the integrator that runs.
+std::optional<ParamSet> integrator_params(const RenderSettings& s, const std::string& chosen, const IntegratorEntry& entry,
+                                          const std::vector<std::string>& cli, Diagnostics& diag) {
+    ParamSet params(entry.params());
+    if (const IntegratorEntry* own = find_integrator(s.integrator)) {
+        ParamSet scene_params(own->params());
+        apply_scene_params(own->params(), own->name, s.integrator_params, scene_params, diag);
+        if (own == &entry) params = scene_params;
+        else if (!s.integrator_params.empty())
+            diag.warning(s.integrator_loc, "the parameters of the '" + s.integrator + "' integrator are ignored: --integrator chose '" +
+                                               chosen + "'");
+    }
+    if (diag.has_errors()) return std::nullopt;
+    for (const std::string& p : cli) {
+        const size_t eq = p.find('=');
+        if (eq == std::string::npos || eq == 0) {
+            print_error("--param must look like NAME=VALUE, got '" + p + "'");
+            return std::nullopt;
+        }
+        const std::string name = p.substr(0, eq), text = p.substr(eq + 1);
+        const ParamSpec spec = entry.params();
+        const ParamDecl* decl = nullptr;
+        for (const ParamDecl& d : spec)
+            if (d.name == name) decl = &d;
+        if (!decl) {
+            print_error("--param " + p + ": " + unknown_param_message(spec, entry.name, name, "parameter"));
+            return std::nullopt;
+        }
+        ParamValue v;
+        std::string error;
+        if (!parse_param_text(*decl, text, v, error)) {
+            print_error("--param " + p + ": " + error);
+            return std::nullopt;
+        }
+        params.set(name, std::move(v));
+    }
+    return params;
+}
 
 }  // namespace
 
@@ -161,7 +204,7 @@ int run_render(const RenderArgs& args) {
                      args.scene.c_str(), skipped, scene->triangle_count());
 
     RenderSettings& s = scene->settings;
-    if (args.integrator) s.integrator = *args.integrator;
+    const std::string chosen = args.integrator.value_or(s.integrator);
     if (args.sampler) s.sampler = sampler_kind;
     if (args.resolution) {
         CameraDesc d = scene->camera.desc();
@@ -176,13 +219,18 @@ int run_render(const RenderArgs& args) {
                                 *args.crop, full_w, full_h, full_w, full_h));
         return 2;
     }
-    auto integrator = make_integrator(s.integrator);
-    if (!integrator) {
+    const IntegratorEntry* entry = find_integrator(chosen);
+    if (!entry) {
         std::string names;
         for (const auto& n : integrator_names()) names += (names.empty() ? "" : ", ") + n;
-        print_error("unknown integrator '" + s.integrator + "' (available: " + names + ")");
+        print_error("unknown integrator '" + chosen + "' (available: " + names + ")");
         return 2;
     }
+    Diagnostics param_diag;
+    std::optional<ParamSet> params = integrator_params(s, chosen, *entry, args.params, param_diag);
+    param_diag.print(stderr);
+    if (!params) return 2;
+    s.integrator = chosen;
 
     RenderOptions opt;
     opt.seed = args.seed.value_or(s.seed);
@@ -198,15 +246,16 @@ int run_render(const RenderArgs& args) {
         return 2;
     }
     if (args.write_strategies) {
-        if (s.integrator != "bdpt") { print_error("--write-strategies needs --integrator bdpt"); return 2; }
+        if (chosen != "bdpt") { print_error("--write-strategies needs --integrator bdpt"); return 2; }
         std::error_code ec;
         fs::create_directories(*args.write_strategies, ec);
         if (!fs::is_directory(*args.write_strategies, ec)) {
             print_error("cannot create the strategies folder '" + *args.write_strategies + "'");
             return 2;
         }
-        opt.write_strategies_dir = *args.write_strategies;
+        params->set("write_strategies", *args.write_strategies);
     }
+    auto integrator = entry->make(*params);
     ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
     opt.progress = [&](const RenderProgress& p) { bar.update(p); };
@@ -263,6 +312,12 @@ int run_render(const RenderArgs& args) {
 }
 
 int run_info(const InfoArgs& args) {
+    if (args.integrators) std::fputs(describe_integrators().c_str(), stdout);
+    if (args.scene.empty()) {
+        if (args.integrators) return 0;
+        print_error("info needs a scene file or --integrators");
+        return 2;
+    }
     Diagnostics diag;
     SceneLoadOptions load;
     if (!parse_accel_kind(args.accel, load.accel)) {
@@ -270,8 +325,14 @@ int run_info(const InfoArgs& args) {
         return 2;
     }
     auto scene = load_scene(args.scene, diag, load);
+    if (scene) {
+        if (const IntegratorEntry* own = find_integrator(scene->settings.integrator)) {
+            ParamSet unused(own->params());
+            apply_scene_params(own->params(), own->name, scene->settings.integrator_params, unused, diag);
+        }
+    }
     diag.print(stderr);
-    if (!scene) return 2;
+    if (!scene || diag.has_errors()) return 2;
     const Scene& sc = *scene;
     // An emitting mesh, quad or disk is one light to the user however many triangles it has.
     size_t area_triangles = 0, area_spheres = 0, point = 0, spot = 0, dir = 0, env = 0;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace neumann {
 
@@ -14,6 +15,7 @@ struct RenderArgs {
     std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies, crop, aov;
     std::optional<int> spp, threads, max_depth;
     std::optional<uint64_t> seed;
+    std::vector<std::string> params;  // NAME=VALUE, checked against the integrator's declaration
     std::optional<double> time_s, clamp;
     bool quiet = false;
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
@@ -21,7 +23,8 @@ struct RenderArgs {
 };
 
 struct InfoArgs {
-    std::string scene;
+    std::string scene;                // may be empty with integrators
+    bool integrators = false;         // list every integrator with its parameters
     std::string accel = "bvh";
 };
 

@@ -414,14 +414,20 @@ RenderResult BdptIntegrator::render_with_strategies(const Scene& scene, const Re
     return r;
 }
 
+ParamSpec BdptIntegrator::params() {
+    return {string_param("write_strategies", "", "folder to write each (s, t) strategy's weighted and unweighted EXR into (\"\" = none)")};
+}
+
+BdptIntegrator::BdptIntegrator(const ParamSet& p) : write_strategies_dir_(p.get_string("write_strategies")) {}
+
 RenderResult BdptIntegrator::render(const Scene& scene, const RenderOptions& options) const {
-    if (options.write_strategies_dir.empty()) return PixelIntegrator::render(scene, options);
+    if (write_strategies_dir_.empty()) return PixelIntegrator::render(scene, options);
     std::vector<StrategyImage> strategies;
     RenderResult r = render_with_strategies(scene, options, strategies);
     std::error_code ec;
-    std::filesystem::create_directories(options.write_strategies_dir, ec);
+    std::filesystem::create_directories(write_strategies_dir_, ec);
     for (const StrategyImage& si : strategies) {
-        std::string base = options.write_strategies_dir + "/s" + std::to_string(si.s) + "_t" + std::to_string(si.t);
+        std::string base = write_strategies_dir_ + "/s" + std::to_string(si.s) + "_t" + std::to_string(si.t);
         std::string err;
         if (!write_image(base + "_weighted.exr", si.weighted, err) || !write_image(base + "_unweighted.exr", si.unweighted, err))
             std::fprintf(stderr, "neumann: warning: %s\n", err.c_str());

@@ -6,6 +6,7 @@
 #include <memory>
 #include <span>
 #include <vector>
+#include "integrators/params.h"
 #include "integrators/path_vertex.h"
 #include "integrators/pixel_integrator.h"
 
@@ -58,8 +59,10 @@ struct StrategyImage {
 
 class BdptIntegrator : public PixelIntegrator {
   public:
+    static ParamSpec params();
+    explicit BdptIntegrator(const ParamSet& p = ParamSet(params()));
     const char* name() const override { return "bdpt"; }
-    /// Also writes options.write_strategies_dir/s<S>_t<T>_{weighted,unweighted}.exr when set.
+    /// Also writes write_strategies/s<S>_t<T>_{weighted,unweighted}.exr when that parameter is set.
     RenderResult render(const Scene& scene, const RenderOptions& options) const override;
     /// Renders and returns every strategy's images as well.
     RenderResult render_with_strategies(const Scene& scene, const RenderOptions& options,
@@ -72,6 +75,7 @@ class BdptIntegrator : public PixelIntegrator {
     std::vector<Film*> extra_splat_films() const override;
 
   private:
+    std::string write_strategies_dir_;  // "" = none
     struct StrategyFilms;
     // Set only for the duration of render_with_strategies (one render at a time per object).
     mutable StrategyFilms* strategy_films_ = nullptr;

@@ -4,11 +4,17 @@
 
 namespace neumann {
 
+ParamSpec AoIntegrator::params() {
+    return {float_param("ao_distance", 0, 0, infinity, "occluders farther than this do not count (0 = a tenth of the scene diagonal)")};
+}
+
+AoIntegrator::AoIntegrator(const ParamSet& p) : distance_(p.get_float("ao_distance")) {}
+
 Spectrum AoIntegrator::Li(const Scene& scene, const Ray& ray, Sampler& sampler, const RenderOptions&,
                           PathCounters& counters) const {
     SurfaceHit hit;
     if (!scene.intersect(ray, hit)) return Spectrum(0.0f);
-    float dist = scene.settings.ao_distance > 0 ? scene.settings.ao_distance : 0.1f * length(scene.bounds().diagonal());
+    float dist = distance_ > 0 ? distance_ : 0.1f * length(scene.bounds().diagonal());
     Vec3f n = dot(hit.ns, ray.d) < 0 ? hit.ns : -hit.ns;
     Frame f(n);
     Vec3f w = f.to_world(square_to_cosine_hemisphere(sampler.get_2d()));

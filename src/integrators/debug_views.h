@@ -1,5 +1,6 @@
 // Debug views: ambient occlusion, shading normals and albedo at the first hit.
 #pragma once
+#include "integrators/params.h"
 #include "integrators/pixel_integrator.h"
 
 namespace neumann {
@@ -7,9 +8,13 @@ namespace neumann {
 /// Fraction of the cosine-weighted hemisphere unoccluded within a distance (scene diagonal / 10 by default).
 class AoIntegrator : public PixelIntegrator {
   public:
+    static ParamSpec params();
+    explicit AoIntegrator(const ParamSet& p = ParamSet(params()));
     const char* name() const override { return "ao"; }
   protected:
     Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override;
+  private:
+    float distance_;  // 0 = a tenth of the scene diagonal
 };
 
 /// Shading normal mapped from [-1, 1] to [0, 1].

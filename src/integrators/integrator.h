@@ -52,7 +52,6 @@ struct RenderOptions {
     const std::atomic<bool>* cancel = nullptr;   // checked per pixel; an interrupted pass is dropped
     int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
-    std::string write_strategies_dir;  // bdpt: also write each (s, t) strategy's image here ("" = no)
     float clamp = 0;              // > 0: every camera-path sample and image splat whose largest RGB
                                   // component exceeds it is scaled down to it (biased; 0 = off)
     CropWindow crop;              // render only this window (the image is its size); empty = all
@@ -77,8 +76,12 @@ class Integrator {
     virtual const char* name() const = 0;
 };
 
-/// The integrator with that name ("path", "light", "bdpt", "ao", "normals", "albedo"), or nullptr.
+class ParamSet;
+
+/// The integrator with that name ("path", "light", "bdpt", "ao", "normals", "albedo"), or nullptr;
+/// with its declared defaults, or with params checked against its declaration (integrators/registry.h).
 std::unique_ptr<Integrator> make_integrator(const std::string& name);
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const ParamSet& params);
 std::vector<std::string> integrator_names();
 
 }  // namespace neumann

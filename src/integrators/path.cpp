@@ -6,6 +6,14 @@
 
 namespace neumann {
 
+ParamSpec PathIntegrator::params() {
+    return {bool_param("russian_roulette", true, "end paths of low throughput at random (unbiased)"),
+            int_param("rr_depth", 3, 0, 1 << 16, "first scattering event that Russian roulette may end")};
+}
+
+PathIntegrator::PathIntegrator(const ParamSet& p)
+    : rr_(p.get_bool("russian_roulette")), rr_depth_(p.get_int("rr_depth")) {}
+
 Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& sampler, const RenderOptions& options,
                             PathCounters& counters) const {
     Spectrum L(0.0f), beta(1.0f);
@@ -15,7 +23,6 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
     Vec3f prev_p = ray.o;
     float eta_scale = 1;           // undoes radiance compression for Russian roulette
     const int max_depth = options.max_depth;
-    const RenderSettings& settings = scene.settings;
 
     for (int depth = 0;; ++depth) {
         SurfaceHit hit;
@@ -89,7 +96,7 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
 
         // ---- Russian roulette on the throughput (with radiance compression undone)
         float u_rr = sampler.get_1d();
-        if (settings.rr && depth + 1 >= settings.rr_depth) {
+        if (rr_ && depth + 1 >= rr_depth_) {
             float q = std::max(0.0f, 1.0f - (beta * eta_scale).max_component());
             if (u_rr < q) break;
             beta = beta / (1 - q);

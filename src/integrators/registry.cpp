@@ -1,4 +1,8 @@
-// Name -> integrator. New algorithms add one line here.
+// Name -> integrator. New algorithms add one row here.
+#include "integrators/registry.h"
+
+#include <fmt/format.h>
+
 #include "integrators/bdpt.h"
 #include "integrators/debug_views.h"
 #include "integrators/light_tracer.h"
@@ -6,16 +10,67 @@
 
 namespace neumann {
 
-std::unique_ptr<Integrator> make_integrator(const std::string& name) {
-    if (name == "path") return std::make_unique<PathIntegrator>();
-    if (name == "light") return std::make_unique<LightTracerIntegrator>();
-    if (name == "bdpt") return std::make_unique<BdptIntegrator>();
-    if (name == "ao") return std::make_unique<AoIntegrator>();
-    if (name == "normals") return std::make_unique<NormalsIntegrator>();
-    if (name == "albedo") return std::make_unique<AlbedoIntegrator>();
+namespace {
+
+template <class T>
+std::unique_ptr<Integrator> make(const ParamSet& p) { return std::make_unique<T>(p); }
+template <class T>
+std::unique_ptr<Integrator> make_plain(const ParamSet&) { return std::make_unique<T>(); }
+ParamSpec no_params() { return {}; }
+
+}  // namespace
+
+const std::vector<IntegratorEntry>& integrator_table() {
+    static const std::vector<IntegratorEntry> table = {
+        {"path", "path tracing with next-event estimation and MIS (the reference)", make<PathIntegrator>,
+         PathIntegrator::params, true},
+        {"light", "light tracing: light paths joined to the camera", make_plain<LightTracerIntegrator>, no_params, true},
+        {"bdpt", "bidirectional path tracing with MIS over all (s, t) strategies", make<BdptIntegrator>,
+         BdptIntegrator::params, true},
+        {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
+        {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
+        {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},
+    };
+    return table;
+}
+
+const IntegratorEntry* find_integrator(const std::string& name) {
+    for (const IntegratorEntry& e : integrator_table())
+        if (name == e.name) return &e;
     return nullptr;
 }
 
-std::vector<std::string> integrator_names() { return {"path", "light", "bdpt", "ao", "normals", "albedo"}; }
+std::unique_ptr<Integrator> make_integrator(const std::string& name, const ParamSet& params) {
+    const IntegratorEntry* e = find_integrator(name);
+    return e ? e->make(params) : nullptr;
+}
+
+std::unique_ptr<Integrator> make_integrator(const std::string& name) {
+    const IntegratorEntry* e = find_integrator(name);
+    return e ? e->make(ParamSet(e->params())) : nullptr;
+}
+
+std::vector<std::string> integrator_names() {
+    std::vector<std::string> names;
+    for (const IntegratorEntry& e : integrator_table()) names.emplace_back(e.name);
+    return names;
+}
+
+std::string describe_integrators() {
+    std::string out;
+    for (const IntegratorEntry& e : integrator_table()) {
+        out += fmt::format("{:<8} {}\n", e.name, e.description);
+        ParamSpec spec = e.params();
+        if (e.uses_max_depth)
+            spec.insert(spec.begin(), int_param("max_depth", 8, 0, 1 << 16, "most scattering events (--max-depth; every transport integrator)"));
+        if (spec.empty()) out += "           (no parameters)\n";
+        for (const ParamDecl& d : spec) {
+            const char* type = d.type == ParamType::String && !d.choices.empty() ? "enum" : param_type_name(d.type);
+            out += fmt::format("           {:<17} {:<6} default {:<6} {:<16} {}\n", d.name, type,
+                               format_param_value(d.default_value), describe_range(d), d.doc);
+        }
+    }
+    return out;
+}
 
 }  // namespace neumann

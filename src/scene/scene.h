@@ -3,6 +3,7 @@
 #pragma once
 #include <memory>
 #include <string>
+#include <variant>
 #include <vector>
 #include "accel/accel.h"
 #include "core/diagnostics.h"
@@ -62,6 +63,16 @@ struct Sphere {
 
 using ToneMap = ToneCurve;
 
+/// A key of the scene's integrator block besides "type" and "max_depth", as written. The scene
+/// does not know which parameters an integrator has: the integrator's own declaration
+/// (integrators/params.h) checks these once the integrator is chosen.
+struct IntegratorParamEntry {
+    using Value = std::variant<bool, double, std::string>;
+    std::string name;
+    Value value;
+    SourceLoc key_loc, value_loc;
+};
+
 /// Render settings a scene file carries; command-line options override them.
 struct RenderSettings {
     std::string integrator = "path";
@@ -72,9 +83,8 @@ struct RenderSettings {
     float exposure = 0;  // in stops
     ToneMap tonemap = ToneMap::Filmic;
     FilterKind filter = FilterKind::Box;
-    float ao_distance = 0;  // 0 = a tenth of the scene diagonal
-    bool rr = true;         // Russian roulette
-    int rr_depth = 3;       // first scattering event that may be terminated
+    std::vector<IntegratorParamEntry> integrator_params;  // for the block's own "type"
+    SourceLoc integrator_loc;  // where the block starts (for warnings about it)
 };
 
 /// Everything known about a ray's closest intersection.

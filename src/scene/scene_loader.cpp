@@ -360,15 +360,36 @@ class SceneBuilder {
         scene_.camera = Camera(d);
     }
 
+    /// "type" and "max_depth" are common to every integrator; every other key is a parameter of
+    /// the block's type, kept with its location for that integrator's declaration to check.
     void read_integrator(const Value& v, const std::string& path) {
         if (!r_.expect_object(v, path, "'integrator'")) return;
         auto& s = scene_.settings;
+        s.integrator_loc = r_.loc(v, path);
         if (auto t = r_.get_string(v, "type", path, false)) s.integrator = *t;
         s.max_depth = r_.get_int(v, "max_depth", path, s.max_depth, 0, 1 << 16);
-        s.rr = r_.get_bool(v, "russian_roulette", path, s.rr);
-        s.rr_depth = r_.get_int(v, "rr_depth", path, s.rr_depth, 0, 1 << 16);
-        s.ao_distance = r_.get_float(v, "ao_distance", path, s.ao_distance, 0);
-        r_.check_keys(v, path, "'integrator'", {"type", "max_depth", "russian_roulette", "rr_depth", "ao_distance"});
+        for (size_t i = 0; i < v.object.size(); ++i) {
+            const auto& [key, value] = v.object[i];
+            if (key == "type" || key == "max_depth") continue;
+            const std::string p = member_path(path, key);
+            IntegratorParamEntry e;
+            e.name = key;
+            e.key_loc = SourceLoc{r_.file(), i < v.key_lines.size() ? v.key_lines[i] : v.line,
+                                  i < v.key_columns.size() ? v.key_columns[i] : v.column, p};
+            e.value_loc = r_.loc(value, p);
+            if (value.is_bool()) e.value = value.boolean;
+            else if (value.is_string()) e.value = value.string;
+            else if (value.is_number()) {
+                auto n = r_.finite_number(value, p);
+                if (!n) continue;
+                e.value = *n;
+            } else {
+                r_.error(value, p, "integrator parameter '" + key + "' must be a bool, a number or a string, not " +
+                                       value.type_name());
+                continue;
+            }
+            s.integrator_params.push_back(std::move(e));
+        }
     }
 
     void read_sampler(const Value& v, const std::string& path) {

@@ -425,3 +425,121 @@ TEST(Cli, AovLayersOfAPlaneFacingTheCamera) {
     ASSERT_EQ(run("render " + scene.string() + " -o " + out.string() + " -q").code, 0);
     EXPECT_EQ(neumann::test::read_exr_channels(out.string()).channels.size(), 3u);
 }
+
+TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
+    const fs::path out = scratch("integrators.txt");
+    const int status = std::system((exe + " info --integrators > " + out.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    const std::string depth =
+        "           max_depth         int    default 8      in [0, 65536]    most scattering events (--max-depth; every "
+        "transport integrator)\n";
+    EXPECT_EQ(slurp(out),
+              "path     path tracing with next-event estimation and MIS (the reference)\n" + depth +
+              "           russian_roulette  bool   default true   true or false    end paths of low throughput at random (unbiased)\n"
+              "           rr_depth          int    default 3      in [0, 65536]    first scattering event that Russian roulette may end\n"
+              "light    light tracing: light paths joined to the camera\n" + depth +
+              "bdpt     bidirectional path tracing with MIS over all (s, t) strategies\n" + depth +
+              "           write_strategies  string default \"\"                      folder to write each (s, t) strategy's "
+              "weighted and unweighted EXR into (\"\" = none)\n"
+              "ao       ambient occlusion at the first hit\n"
+              "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
+              "(0 = a tenth of the scene diagonal)\n"
+              "normals  shading normal at the first hit, mapped to [0, 1]\n"
+              "           (no parameters)\n"
+              "albedo   BSDF albedo at the first hit (emission on emitters)\n"
+              "           (no parameters)\n");
+    EXPECT_EQ(run("info").code, 2);  // neither a scene nor --integrators
+}
+
+namespace {
+
+// A one-quad scene lit by a point light whose integrator block is `block`; written to a file.
+std::string param_scene(const std::string& block) {
+    const fs::path scene = scratch("param_scene.json");
+    std::ofstream(scene) << "{\n"
+                            "  \"camera\": {\"position\": [0, 0, 5], \"look_at\": [0, 0, 0], \"resolution\": [8, 6]},\n"
+                            "  \"integrator\": " << block << ",\n"
+                            "  \"shapes\": [{\"type\": \"quad\", \"vertices\": [[-2, -2, 0], [2, -2, 0], [2, 2, 0], [-2, 2, 0]]}],\n"
+                            "  \"lights\": [{\"type\": \"point\", \"position\": [0, 0, 3], \"intensity\": 5}]\n"
+                            "}\n";
+    return scene.string();
+}
+
+}  // namespace
+
+TEST(Cli, SceneIntegratorParametersAreCheckedAgainstTheDeclaration) {
+    const std::string out = " -o " + scratch("params.pfm").string() + " -q";
+    struct Case { std::string block, err; };
+    const std::vector<Case> cases = {
+        {R"({"type": "path", "russian_rulette": false})",
+         ":3:34: error: unknown key 'russian_rulette' for the path integrator; did you mean 'russian_roulette'? "
+         "(at integrator.russian_rulette)\n"},
+        {R"({"type": "path", "rr_depth": "3"})", ":3:46: error: 'rr_depth' must be a number, not string (at integrator.rr_depth)\n"},
+        {R"({"type": "path", "rr_depth": 2.5})", ":3:46: error: 'rr_depth' must be an integer, got 2.5 (at integrator.rr_depth)\n"},
+        {R"({"type": "path", "rr_depth": -1})", ":3:46: error: 'rr_depth' must be in [0, 65536], got -1 (at integrator.rr_depth)\n"},
+        {R"({"type": "ao", "ao_distance": -1})", ":3:47: error: 'ao_distance' must be >= 0, got -1 (at integrator.ao_distance)\n"},
+        {R"({"type": "path", "russian_roulette": 1})",
+         ":3:54: error: 'russian_roulette' must be true or false, not number (at integrator.russian_roulette)\n"},
+        // rr is path's: for bdpt it is unknown, and far from every bdpt key.
+        {R"({"type": "bdpt", "rr_depth": 2})",
+         ":3:34: error: unknown key 'rr_depth' for the bdpt integrator (expected one of: write_strategies) (at integrator.rr_depth)\n"},
+    };
+    for (const Case& c : cases) {
+        const std::string scene = param_scene(c.block);
+        CliRun r = run("render " + scene + out);
+        EXPECT_EQ(r.code, 2) << c.block;
+        EXPECT_EQ(r.err, scene + c.err) << c.block;
+        CliRun info = run("info " + scene);  // info checks the block too
+        EXPECT_EQ(info.code, 2) << c.block;
+        EXPECT_EQ(info.err, scene + c.err) << c.block;
+    }
+    // The file's block is checked against its own type even when --integrator picks another, and
+    // then ignored with a warning.
+    const std::string scene = param_scene(R"({"type": "path", "rr_depth": 1})");
+    CliRun r = run("render " + scene + " --integrator ao" + out);
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.err, scene + ":3:17: warning: the parameters of the 'path' integrator are ignored: --integrator chose 'ao' "
+                             "(at integrator)\n");
+    EXPECT_EQ(run("render " + param_scene(R"({"type": "path", "rr_depht": 1})") + " --integrator ao" + out).code, 2);
+}
+
+TEST(Cli, ParamOptionIsCheckedAgainstTheChosenIntegrator) {
+    const std::string scene = param_scene(R"({"type": "path"})");
+    const std::string out = " -o " + scratch("params.pfm").string() + " -q";
+    struct Case { std::string args, err; };
+    const std::vector<Case> cases = {
+        {"--param russian_rulette=false",
+         "--param russian_rulette=false: unknown parameter 'russian_rulette' for the path integrator; did you mean "
+         "'russian_roulette'?"},
+        {"--param russian_roulette=maybe", "--param russian_roulette=maybe: 'russian_roulette' must be true or false, got 'maybe'"},
+        {"--param rr_depth=x", "--param rr_depth=x: 'rr_depth' must be a number, got 'x'"},
+        {"--param rr_depth=70000", "--param rr_depth=70000: 'rr_depth' must be in [0, 65536], got 70000"},
+        {"--param rr_depth", "--param must look like NAME=VALUE, got 'rr_depth'"},
+        {"--integrator ao --param rr_depth=2",
+         "--param rr_depth=2: unknown parameter 'rr_depth' for the ao integrator (expected one of: ao_distance)"},
+        {"--integrator ao --param ao_distance=-0.5", "--param ao_distance=-0.5: 'ao_distance' must be >= 0, got -0.5"},
+    };
+    for (const Case& c : cases) {
+        CliRun r = run("render " + scene + " " + c.args + out);
+        EXPECT_EQ(r.code, 2) << c.args;
+        EXPECT_EQ(r.err, "neumann: error: " + c.err + "\n") << c.args;
+    }
+    EXPECT_EQ(run("render " + scene + " --param russian_roulette=false --param rr_depth=1" + out).code, 0);
+}
+
+TEST(Cli, ParamValuesReachTheIntegrator) {
+    // Same seed, different parameter: a different image. rr_depth 0 lets Russian roulette end
+    // paths at the first bounce; off, it never does.
+    const std::string scene = scenes + "/cornell-box.json";
+    auto render_to = [&](const std::string& name, const std::string& args) {
+        const fs::path out = scratch(name);
+        CliRun r = run("render " + scene + " --spp 2 --resolution 16x16 --seed 3 -q -o " + out.string() + " " + args);
+        EXPECT_EQ(r.code, 0) << r.err;
+        return slurp(out);
+    };
+    const std::string on = render_to("rr_on.pfm", "--param rr_depth=0");
+    EXPECT_NE(on, render_to("rr_off.pfm", "--param rr_depth=0 --param russian_roulette=false"));
+    EXPECT_EQ(on, render_to("rr_on_again.pfm", "--param rr_depth=0"));
+    EXPECT_NE(render_to("ao_near.pfm", "--integrator ao --param ao_distance=0.01"),
+              render_to("ao_default.pfm", "--integrator ao"));
+}
