@@ -543,3 +543,17 @@ TEST(Cli, ParamValuesReachTheIntegrator) {
     EXPECT_NE(render_to("ao_near.pfm", "--integrator ao --param ao_distance=0.01"),
               render_to("ao_default.pfm", "--integrator ao"));
 }
+
+TEST(Cli, WriteStrategiesIsShortForTheBdptParameter) {
+    const std::string scene = param_scene(R"({"type": "bdpt", "max_depth": 2})");
+    for (const std::string& how : {std::string("--write-strategies "), std::string("--param write_strategies=")}) {
+        const fs::path dir = scratch("strategies_" + std::to_string(how.size()));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        CliRun r = run("render " + scene + " --spp 1 -q -o " + scratch("bdpt.pfm").string() + " " + how + dir.string());
+        EXPECT_EQ(r.code, 0) << how << r.err;
+        EXPECT_TRUE(fs::exists(dir / "s1_t2_weighted.exr")) << how;
+        EXPECT_TRUE(fs::exists(dir / "s0_t2_unweighted.exr")) << how;
+    }
+    EXPECT_EQ(run("render " + scene + " --integrator path --write-strategies " + scratch("x").string() + " -q").code, 2);
+}
