@@ -7,6 +7,8 @@
 #include <string>
 
 #include "integrators/integrator.h"
+#include "integrators/bdpt.h"
+#include "integrators/params.h"
 #include "render_helpers.h"
 
 namespace fs = std::filesystem;
@@ -26,8 +28,9 @@ TEST(StrategyImages, UnwritableFolderIsAReturnedWarningNotAPrintedOne) {
     RenderOptions opt;
     opt.spp = 1;
     opt.max_depth = 2;
-    opt.write_strategies_dir = (blocker / "strategies").string();
-    auto bdpt = make_integrator("bdpt");
+    ParamSet params(BdptIntegrator::params());
+    params.set("write_strategies", ParamValue{(blocker / "strategies").string()});
+    auto bdpt = make_integrator("bdpt", params);
     testing::internal::CaptureStderr();
     testing::internal::CaptureStdout();
     RenderResult r = bdpt->render(*scene, opt);
