@@ -60,7 +60,6 @@ class BdptIntegrator : public PixelIntegrator {
     BdptTestHooks test_hooks;
 
   protected:
-    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override { return {}; }
     Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const override;
     std::vector<Film*> extra_splat_films() const override;
 

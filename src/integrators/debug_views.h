@@ -6,7 +6,7 @@
 namespace neumann {
 
 /// Fraction of the cosine-weighted hemisphere unoccluded within a distance (scene diagonal / 10 by default).
-class AoIntegrator : public PixelIntegrator {
+class AoIntegrator : public CameraPathIntegrator {
   public:
     static ParamSpec params();
     explicit AoIntegrator(const ParamSet& p = ParamSet(params()));
@@ -18,7 +18,7 @@ class AoIntegrator : public PixelIntegrator {
 };
 
 /// Shading normal mapped from [-1, 1] to [0, 1].
-class NormalsIntegrator : public PixelIntegrator {
+class NormalsIntegrator : public CameraPathIntegrator {
   public:
     const char* name() const override { return "normals"; }
   protected:
@@ -26,7 +26,7 @@ class NormalsIntegrator : public PixelIntegrator {
 };
 
 /// The BSDF's albedo at the first hit (emission for emitters, black for misses).
-class AlbedoIntegrator : public PixelIntegrator {
+class AlbedoIntegrator : public CameraPathIntegrator {
   public:
     const char* name() const override { return "albedo"; }
   protected:

@@ -6,16 +6,15 @@
 
 namespace neumann {
 
-Spectrum LightTracerIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const {
+void LightTracerIntegrator::trace_light_path(uint64_t path, int index, Sampler& sampler, PixelContext& ctx) const {
     const Scene& scene = ctx.scene;
     const int max_depth = std::max(0, ctx.options.max_depth);
     thread_local std::vector<PathVertex> light_buf;
     if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));
-    // The light path is keyed by (seed, pass, path index); the pixel sampler is exactly that key.
+    // The light path is keyed by (seed, path, sample index): the sampler is positioned on that key.
     const int nl = generate_light_subpath(scene, sampler, max_depth + 1, light_buf.data(), ctx.counters.rays, &test_hooks);
-    // Lens points come from a stream of their own, keyed by the same (pass, path index).
-    RngStream connection{Pcg32::stream(hash_combine(ctx.options.seed, 0x6c74636f6e6eull),
-                                       (uint64_t(uint32_t(y)) << 32) | uint32_t(x), uint64_t(uint32_t(index)))};
+    // Lens points come from a stream of their own, keyed by the same (path, sample index).
+    RngStream connection{Pcg32::stream(hash_combine(ctx.options.seed, 0x6c74636f6e6eull), path, uint64_t(uint32_t(index)))};
     for (int s = 2; s <= nl; ++s) {
         const PathVertex& qs = light_buf[size_t(s - 1)];
         if (!qs.connectible()) continue;  // no lens point drawn for it
@@ -27,7 +26,6 @@ Spectrum LightTracerIntegrator::sample_pixel(int x, int y, int index, Sampler& s
         if (!c.is_valid()) { ++ctx.counters.invalid; continue; }
         ctx.splats.add(raster, c * test_hooks.splat_scale);
     }
-    return Spectrum(0.0f);
 }
 
 }  // namespace neumann

@@ -13,17 +13,13 @@ struct LightTracerTestHooks : SubpathTestHooks {
     float splat_scale = 1;  // multiplies every splat
 };
 
-class LightTracerIntegrator : public PixelIntegrator {
+class LightTracerIntegrator : public LightPathIntegrator {
   public:
     const char* name() const override { return "light"; }
     LightTracerTestHooks test_hooks;
 
   protected:
-    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override { return {}; }
-    /// Traces light path number y * width + x of pass `index` (width x height light paths per
-    /// sample per pixel, so the film's division of splats by the samples per pixel is the 1/N of
-    /// the estimator) and returns 0 for the pixel itself.
-    Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const override;
+    void trace_light_path(uint64_t path, int index, Sampler& sampler, PixelContext& ctx) const override;
 };
 
 }  // namespace neumann

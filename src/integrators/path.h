@@ -5,7 +5,7 @@
 
 namespace neumann {
 
-class PathIntegrator : public PixelIntegrator {
+class PathIntegrator : public CameraPathIntegrator {
   public:
     static ParamSpec params();
     explicit PathIntegrator(const ParamSet& p = ParamSet(params()));

@@ -11,12 +11,19 @@
 
 namespace neumann {
 
-Spectrum PixelIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, PixelContext& ctx) const {
+Spectrum CameraPathIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, PixelContext& ctx) const {
     Vec2f offset = ctx.filter.sample_offset(sampler.get_pixel_2d());
     Vec2f lens = sampler.get_2d();
     Ray ray = ctx.scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
     ++ctx.counters.rays;
     return Li(ctx.scene, ray, sampler, ctx.options, ctx.counters);
+}
+
+Spectrum LightPathIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const {
+    // The pixel slot only numbers the path (its sampler is keyed by the same slot).
+    const uint64_t path = uint64_t(uint32_t(y)) * uint64_t(uint32_t(ctx.scene.camera.width())) + uint64_t(uint32_t(x));
+    trace_light_path(path, index, sampler, ctx);
+    return Spectrum(0.0f);
 }
 
 void PixelIntegrator::begin_pass(const Scene&, const RenderOptions&, const PassInfo&) const {}

@@ -43,10 +43,10 @@ class PixelIntegrator : public Integrator {
     static double light_splat_samples(const Scene& scene, const RenderOptions& options, int spp);
 
   protected:
-    /// The estimate for sample `index` of pixel (x, y), the sampler already positioned there. The
-    /// default generates the camera ray through a filter-distributed point and calls Li; light-path
-    /// integrators override it and splat into ctx.film.
-    virtual Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const;
+    /// The estimate for sample `index` of pixel (x, y), the sampler already positioned there; splats
+    /// to other pixels go to ctx.splats. CameraPathIntegrator and LightPathIntegrator below give the
+    /// two usual shapes of this work.
+    virtual Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const = 0;
 
     /// Called before each pass's pixel work, on the calling thread: the place for work a pass
     /// shares between its pixels (tracing photons, building a point structure). The default does
@@ -60,10 +60,28 @@ class PixelIntegrator : public Integrator {
     /// Extra films that splats may target (SplatRecorder::add's target i + 1 is films[i]); they are
     /// filled in the same fixed order as the image. Asked once per render.
     virtual std::vector<Film*> extra_splat_films() const { return {}; }
+};
 
+/// Integrators that estimate each pixel from camera paths (path, ao, normals, albedo): the driver's
+/// work is a camera ray through a filter-distributed point of the pixel, handed to Li.
+class CameraPathIntegrator : public PixelIntegrator {
+  protected:
+    Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const final;
     /// Radiance estimate along a camera ray (not yet divided by anything: one sample).
     virtual Spectrum Li(const Scene& scene, const Ray& ray, Sampler& sampler, const RenderOptions& options,
                         PathCounters& counters) const = 0;
+};
+
+/// Integrators that trace paths from the lights and splat what reaches the camera (light
+/// tracing): each pass traces as many light paths per sample index as the window has pixels,
+/// numbered 0..N-1, so the film's division of splats by the samples per pixel is the 1/N of the
+/// estimator. The driver's tiles only schedule them; the paths know nothing of pixels.
+class LightPathIntegrator : public PixelIntegrator {
+  protected:
+    Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const final;
+    /// Traces light path `path` of sample index `index`, the sampler positioned on that key, and
+    /// splats into ctx.splats.
+    virtual void trace_light_path(uint64_t path, int index, Sampler& sampler, PixelContext& ctx) const = 0;
 };
 
 /// Power heuristic with exponent 2 for two strategies (Veach 1997, eq. 9.13).

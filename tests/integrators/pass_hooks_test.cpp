@@ -39,9 +39,6 @@ class RecordingIntegrator : public PixelIntegrator {
         if (press_ctrl_c_in_pass_2 && begun.size() == 2) press_ctrl_c_in_pass_2->store(true);
         return Spectrum(1.0f);
     }
-    Spectrum Li(const Scene&, const Ray&, Sampler&, const RenderOptions&, PathCounters&) const override {
-        return Spectrum(1.0f);
-    }
 };
 
 }  // namespace
