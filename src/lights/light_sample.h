@@ -1,6 +1,8 @@
 // The records light sampling hands to integrators: a direct-lighting sample seen from a shading
 // point (next-event estimation) and an emitted ray for light paths (pbrt-v3 12.1, 16.1; Veach 1997 ch. 8).
 #pragma once
+#include <algorithm>
+#include "math/constants.h"
 #include "math/ray.h"
 #include "math/spectrum.h"
 
@@ -32,6 +34,21 @@ inline LightSample sample_toward_point(const Vec3f& position, const Vec3f& ref_p
     s.p_light = position;
     s.is_delta = true;
     return s;
+}
+
+/// The side an emitting surface sends a ray from: n for a one-sided emitter; for a two-sided one,
+/// n or -n with probability 1/2 each, picked by the first direction number, which is then
+/// stretched back to [0, 1) so that it still drives the direction. Returns the side's probability.
+inline float pick_emitting_side(bool two_sided, const Vec3f& n, Vec2f& u_dir, Vec3f& side) {
+    side = n;
+    if (!two_sided) return 1;
+    if (u_dir.x < 0.5f) {
+        u_dir.x = std::min(u_dir.x * 2, one_minus_epsilon);
+    } else {
+        u_dir.x = std::min((u_dir.x - 0.5f) * 2, one_minus_epsilon);
+        side = -n;
+    }
+    return 0.5f;
 }
 
 /// A ray leaving a light, as light tracing, photon mapping and BDPT start their paths.

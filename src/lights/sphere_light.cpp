@@ -85,15 +85,8 @@ EmitSample SphereLight::sample_Le(Vec2f u_pos, Vec2f u_dir) const {
     EmitSample e;
     if (!(radius > 0)) return e;
     const Vec3f n = square_to_uniform_sphere(u_pos);
-    Vec3f side = n;
-    float side_prob = 1;
-    if (two_sided) {
-        // As for two-sided triangles: the first direction number picks the side, then is stretched
-        // back to [0, 1). The inner side's rays point into the sphere.
-        if (u_dir.x < 0.5f) { u_dir.x = std::min(u_dir.x * 2, one_minus_epsilon); }
-        else { u_dir.x = std::min((u_dir.x - 0.5f) * 2, one_minus_epsilon); side = -n; }
-        side_prob = 0.5f;
-    }
+    Vec3f side;  // the inner side's rays point into the sphere
+    const float side_prob = pick_emitting_side(two_sided, n, u_dir, side);
     const Vec3f w = normalize(Frame(side).to_world(square_to_cosine_hemisphere(u_dir)));
     const float cos_w = dot(w, side);
     e.ray = Ray{center + n * radius, w};

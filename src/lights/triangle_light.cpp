@@ -8,14 +8,8 @@ namespace neumann {
 EmitSample TriangleLight::sample_Le(Vec2f u_pos, Vec2f u_dir) const {
     EmitSample e;
     if (!(area > 0)) return e;
-    Vec3f side = n;
-    float side_prob = 1;
-    if (two_sided) {
-        // Reuse the first direction number to pick the side, then stretch it back to [0, 1).
-        if (u_dir.x < 0.5f) { u_dir.x = std::min(u_dir.x * 2, one_minus_epsilon); }
-        else { u_dir.x = std::min((u_dir.x - 0.5f) * 2, one_minus_epsilon); side = -n; }
-        side_prob = 0.5f;
-    }
+    Vec3f side;
+    const float side_prob = pick_emitting_side(two_sided, n, u_dir, side);
     const Vec3f w_local = square_to_cosine_hemisphere(u_dir);
     const Vec3f w = normalize(Frame(side).to_world(w_local));
     e.ray = Ray{point(square_to_triangle(u_pos)), w};
