@@ -1,41 +1,34 @@
 #include "film/film.h"
 
+#include <algorithm>
+
 namespace neumann {
 
 Film::Film(int width, int height)
     : width_(width), height_(height), pixels_(size_t(width) * size_t(height)) {}
 
-void Film::add_splat(Vec2f raster, const Spectrum& v) {
-    // Compared as floats first: also rejects NaN, and converting a huge value to int is undefined.
-    if (!(raster.x >= 0) || !(raster.y >= 0) || !(raster.x < float(width_)) || !(raster.y < float(height_))) return;
-    const int x = int(raster.x), y = int(raster.y);
-    if (x >= width_ || y >= height_) return;
-    const float c[3] = {v.r, v.g, v.b};
-    add_splat(size_t(y) * size_t(width_) + size_t(x), c);
+namespace {
+// Copies the rows [y0, y1) of columns [x0, x1) between two row-major arrays of k values per pixel.
+template <class T>
+void copy_rect(const std::vector<T>& from, std::vector<T>& to, int width, size_t k, int x0, int y0, int x1, int y1) {
+    for (int y = y0; y < y1; ++y) {
+        const size_t row = size_t(y) * size_t(width);
+        std::copy(from.begin() + ptrdiff_t((row + size_t(x0)) * k), from.begin() + ptrdiff_t((row + size_t(x1)) * k),
+                  to.begin() + ptrdiff_t((row + size_t(x0)) * k));
+    }
 }
+}  // namespace
 
 void Film::save_rect(int x0, int y0, int x1, int y1) {
     if (saved_.size() != pixels_.size()) return;
-    for (int y = y0; y < y1; ++y) {
-        const size_t row = size_t(y) * size_t(width_);
-        std::copy(pixels_.begin() + ptrdiff_t(row + size_t(x0)), pixels_.begin() + ptrdiff_t(row + size_t(x1)),
-                  saved_.begin() + ptrdiff_t(row + size_t(x0)));
-        const size_t k = channel_count_;
-        std::copy(channels_.begin() + ptrdiff_t((row + size_t(x0)) * k), channels_.begin() + ptrdiff_t((row + size_t(x1)) * k),
-                  saved_channels_.begin() + ptrdiff_t((row + size_t(x0)) * k));
-    }
+    copy_rect(pixels_, saved_, width_, 1, x0, y0, x1, y1);
+    copy_rect(channels_, saved_channels_, width_, channel_count_, x0, y0, x1, y1);
 }
 
 void Film::restore_rect(int x0, int y0, int x1, int y1) {
     if (saved_.size() != pixels_.size()) return;
-    for (int y = y0; y < y1; ++y) {
-        const size_t row = size_t(y) * size_t(width_);
-        std::copy(saved_.begin() + ptrdiff_t(row + size_t(x0)), saved_.begin() + ptrdiff_t(row + size_t(x1)),
-                  pixels_.begin() + ptrdiff_t(row + size_t(x0)));
-        const size_t k = channel_count_;
-        std::copy(saved_channels_.begin() + ptrdiff_t((row + size_t(x0)) * k), saved_channels_.begin() + ptrdiff_t((row + size_t(x1)) * k),
-                  channels_.begin() + ptrdiff_t((row + size_t(x0)) * k));
-    }
+    copy_rect(saved_, pixels_, width_, 1, x0, y0, x1, y1);
+    copy_rect(saved_channels_, channels_, width_, channel_count_, x0, y0, x1, y1);
 }
 
 Image Film::develop(double splat_samples_per_pixel) const {

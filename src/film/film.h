@@ -33,11 +33,10 @@ class Film {
         p.sum[2] += double(L.b) * weight;
         p.weight += weight;
     }
-    /// Adds a contribution at a continuous raster position (dropped outside the film). Not
-    /// thread-safe: render passes record splats and apply them in a fixed order once the pass has
-    /// finished (integrators/splat_recorder.h), so that the sums never depend on the threads.
-    void add_splat(Vec2f raster, const Spectrum& v);
-    /// The same for a pixel index y * width + x that is known to be inside.
+    /// Adds a contribution to pixel y * width + x (known to be inside). Not thread-safe: render
+    /// passes record splats and apply them in a fixed order once the pass has finished
+    /// (integrators/splat_recorder.h, which also maps raster positions to pixels), so that the
+    /// sums never depend on the threads.
     void add_splat(size_t pixel, const float v[3]) {
         if (splat_.empty()) splat_.assign(pixels_.size() * 3, 0.0);  // only films that get splats pay for them
         double* s = &splat_[pixel * 3];
