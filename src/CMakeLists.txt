@@ -1,6 +1,8 @@
 # One library per layer (docs/ARCHITECTURE.md); dependencies point down the layers.
 #   neu_core (core, math, geometry) <- neu_accel, neu_materials, neu_samplers, neu_io, neu_lights
-#   neu_film <- neu_scene (scene, camera) <- neu_integrators <- the neumann app
+#   neu_scene (scene, camera: what is rendered) <- accel, materials, lights
+#   neu_scene_file (the JSON scene format: scene + render settings) <- neu_scene, io, samplers, film
+#   neu_integrators <- neu_scene_file; the neumann app <- neu_integrators
 function(neu_layer name)
   cmake_parse_arguments(L "" "" "DIRS;DEPS;PRIVATE_DEPS" ${ARGN})
   set(srcs)
@@ -42,8 +44,9 @@ neu_layer(neu_materials DIRS materials DEPS neu_core)
 neu_layer(neu_samplers DIRS samplers DEPS neu_core)
 neu_layer(neu_lights DIRS lights DEPS neu_core)
 neu_layer(neu_film DIRS film DEPS neu_core neu_io)
-neu_layer(neu_scene DIRS scene DEPS neu_accel neu_io neu_materials neu_lights neu_samplers neu_film)
-neu_layer(neu_integrators DIRS integrators DEPS neu_scene)
+neu_layer(neu_scene DIRS scene DEPS neu_accel neu_materials neu_lights)
+neu_layer(neu_scene_file DIRS scene_file DEPS neu_scene neu_io neu_samplers neu_film)
+neu_layer(neu_integrators DIRS integrators DEPS neu_scene_file)
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.
 file(GLOB NEU_AVX2_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_avx2.cpp)

@@ -23,9 +23,9 @@ LAYERS = {
     "neu_samplers": (["samplers"], ["neu_core"]),
     "neu_lights": (["lights"], ["neu_core"]),
     "neu_film": (["film"], ["neu_core", "neu_io"]),
-    "neu_scene": (["scene"], ["neu_accel", "neu_io", "neu_materials", "neu_lights", "neu_samplers",
-                              "neu_film"]),
-    "neu_integrators": (["integrators"], ["neu_scene"]),
+    "neu_scene": (["scene"], ["neu_accel", "neu_materials", "neu_lights"]),
+    "neu_scene_file": (["scene_file"], ["neu_scene", "neu_io", "neu_samplers", "neu_film"]),
+    "neu_integrators": (["integrators"], ["neu_scene_file"]),
     "app": (["app"], ["neu_integrators"]),
 }
 

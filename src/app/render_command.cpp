@@ -20,7 +20,7 @@
 #include "integrators/integrator.h"
 #include "integrators/registry.h"
 #include "scene/loaders/json.h"
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 
 namespace neumann {
 
@@ -190,9 +190,10 @@ int run_render(const RenderArgs& args) {
     using clock = std::chrono::steady_clock;
     const auto load_start = clock::now();
     if (!args.quiet) std::fprintf(stderr, "neumann: loading %s\n", args.scene.c_str());
-    auto scene = load_scene(args.scene, diag, load);
+    LoadedScene loaded = load_scene(args.scene, diag, load);
     diag.print(stderr);
-    if (!scene) return 2;
+    if (!loaded) return 2;
+    Scene* scene = loaded.scene.get();
     const double load_s = std::chrono::duration<double>(clock::now() - load_start).count();
     if (!args.quiet)
         std::fprintf(stderr, "neumann: loaded in %s: %zu triangles, %zu spheres, %zu lights; %s built in %s\n",
@@ -203,7 +204,7 @@ int run_render(const RenderArgs& args) {
         std::fprintf(stderr, "%s: warning: %zu of %zu triangles are degenerate (zero area or out-of-range indices) and were skipped\n",
                      args.scene.c_str(), skipped, scene->triangle_count());
 
-    RenderSettings& s = scene->settings;
+    RenderSettings& s = loaded.settings;
     const std::string chosen = args.integrator.value_or(s.integrator);
     if (args.sampler) s.sampler = sampler_kind;
     if (args.resolution) {
@@ -232,7 +233,7 @@ int run_render(const RenderArgs& args) {
     if (!params) return 2;
     s.integrator = chosen;
 
-    RenderOptions opt;
+    RenderOptions opt = render_options(s);
     opt.seed = args.seed.value_or(s.seed);
     opt.max_depth = args.max_depth.value_or(s.max_depth);
     opt.time_budget_s = args.time_s.value_or(0);
@@ -325,16 +326,17 @@ int run_info(const InfoArgs& args) {
         print_error("unknown --accel '" + args.accel + "'");
         return 2;
     }
-    auto scene = load_scene(args.scene, diag, load);
-    if (scene) {
-        if (const IntegratorEntry* own = find_integrator(scene->settings.integrator)) {
+    LoadedScene loaded = load_scene(args.scene, diag, load);
+    const RenderSettings& settings = loaded.settings;
+    if (loaded) {
+        if (const IntegratorEntry* own = find_integrator(settings.integrator)) {
             ParamSet unused(own->params());
-            apply_scene_params(own->params(), own->name, scene->settings.integrator_params, unused, diag);
+            apply_scene_params(own->params(), own->name, settings.integrator_params, unused, diag);
         }
     }
     diag.print(stderr);
-    if (!scene || diag.has_errors()) return 2;
-    const Scene& sc = *scene;
+    if (!loaded || diag.has_errors()) return 2;
+    const Scene& sc = *loaded.scene;
     // An emitting mesh, quad or disk is one light to the user however many triangles it has.
     size_t area_triangles = 0, area_spheres = 0, point = 0, spot = 0, dir = 0, env = 0;
     for (const Light& l : sc.lights) {
@@ -375,9 +377,9 @@ int run_info(const InfoArgs& args) {
     std::printf("accel        %s: built in %.2f ms, %s, %.1f bytes/triangle, SAH cost %s, %zu triangles skipped\n",
                 sc.accel()->name(), sc.accel_build_ms, nodes.c_str(),
                 sc.triangle_count() ? double(st.bytes) / double(sc.triangle_count()) : 0.0, sah.c_str(), st.skipped_triangles);
-    std::printf("settings     integrator %s, %d spp, max depth %d, sampler %s, seed %llu\n", sc.settings.integrator.c_str(),
-                sc.settings.spp, sc.settings.max_depth, sampler_kind_name(sc.settings.sampler),
-                static_cast<unsigned long long>(sc.settings.seed));
+    std::printf("settings     integrator %s, %d spp, max depth %d, sampler %s, seed %llu\n", settings.integrator.c_str(),
+                settings.spp, settings.max_depth, sampler_kind_name(settings.sampler),
+                static_cast<unsigned long long>(settings.seed));
     return 0;
 }
 

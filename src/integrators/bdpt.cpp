@@ -213,7 +213,7 @@ Spectrum BdptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
     // uses it), a sampler keyed by the same (pixel, index) and a derived seed for the light
     // subpath, so it does not depend on the camera path's length, and a keyed Pcg32 for the
     // connections' lens and light points.
-    Sampler light_sampler(scene.settings.sampler, ctx.sampler_spp, light_path_seed(ctx.options.seed));
+    Sampler light_sampler(ctx.options.sampler, ctx.sampler_spp, light_path_seed(ctx.options.seed));
     light_sampler.start_pixel_sample(x, y, index);
     RngStream connection{Pcg32::stream(hash_combine(ctx.options.seed, 0x636f6e6e656374ull),
                                        (uint64_t(uint32_t(y)) << 32) | uint32_t(x), uint64_t(uint32_t(index)))};

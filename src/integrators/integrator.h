@@ -9,6 +9,7 @@
 #include <vector>
 #include "core/image.h"
 #include "scene/scene.h"
+#include "scene_file/render_settings.h"
 
 namespace neumann {
 
@@ -49,6 +50,8 @@ struct RenderOptions {
     double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
     uint64_t seed = 1;
     int max_depth = 8;            // scattering events (0 = emitters seen directly)
+    SamplerKind sampler = SamplerKind::Sobol;  // of the camera samples (and light subpaths)
+    FilterKind filter = FilterKind::Box;       // pixel reconstruction filter
     const std::atomic<bool>* cancel = nullptr;   // checked per pixel; an interrupted pass is dropped
     int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
@@ -57,6 +60,18 @@ struct RenderOptions {
     CropWindow crop;              // render only this window (the image is its size); empty = all
     LayerRequest layers;          // nothing is allocated for layers not asked for
 };
+
+/// The options a scene file's settings ask for (integrator and its parameters aside); the app then
+/// applies the command line on top.
+inline RenderOptions render_options(const RenderSettings& s) {
+    RenderOptions o;
+    o.spp = s.spp;
+    o.seed = s.seed;
+    o.max_depth = s.max_depth;
+    o.sampler = s.sampler;
+    o.filter = s.filter;
+    return o;
+}
 
 struct RenderResult {
     Image image;                  // linear radiance (of the crop window when there is one)

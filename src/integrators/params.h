@@ -6,7 +6,7 @@
 #include <variant>
 #include <vector>
 #include "core/diagnostics.h"
-#include "scene/scene.h"
+#include "scene_file/render_settings.h"
 
 namespace neumann {
 

@@ -61,7 +61,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     film.enable_saves();
     std::vector<Film*> films{&film};
     for (Film* f : extra_splat_films()) films.push_back(f);
-    const PixelFilter filter(scene.settings.filter);
+    const PixelFilter filter(options.filter);
     std::vector<PathCounters> counters(size_t(max_thread_index()) + 1);
     std::vector<SplatRecorder> splats{static_cast<size_t>(tile_count)};
     std::vector<uint8_t> touched(static_cast<size_t>(tile_count), uint8_t(0));
@@ -123,12 +123,12 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             rec.begin(window, (x1 - x0) * (y1 - y0), n, options.clamp);
             film.save_rect(x0, y0, x1, y1);
             touched[size_t(t)] = 1;
-            Sampler sampler(scene.settings.sampler, sampler_spp, options.seed);
+            Sampler sampler(options.sampler, sampler_spp, options.seed);
             PixelContext ctx{scene, options, filter, rec, c, sampler_spp};
             // The layers look at the camera ray from a sampler of their own with the same keys: the
             // ray of the default sample_pixel (and BDPT's), whatever the integrator does with its
             // own sampler, and the image stays bit for bit what it is without layers.
-            Sampler layer_sampler(scene.settings.sampler, sampler_spp, options.seed);
+            Sampler layer_sampler(options.sampler, sampler_spp, options.seed);
             double layer_values[LayerLayout::max_count] = {};
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {

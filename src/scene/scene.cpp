@@ -4,21 +4,6 @@
 
 namespace neumann {
 
-Spectrum Texture::lookup(Vec2f uv) const {
-    if (image.empty()) return Spectrum(1.0f);
-    float x = (uv.x - std::floor(uv.x)) * float(image.width) - 0.5f;
-    float y = (1 - (uv.y - std::floor(uv.y))) * float(image.height) - 0.5f;
-    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-    float fx = x - float(x0), fy = y - float(y0);
-    auto texel = [&](int xi, int yi) {
-        xi = ((xi % image.width) + image.width) % image.width;
-        yi = ((yi % image.height) + image.height) % image.height;
-        return image.at(xi, yi);
-    };
-    return (1 - fy) * ((1 - fx) * texel(x0, y0) + fx * texel(x0 + 1, y0)) +
-           fy * ((1 - fx) * texel(x0, y0 + 1) + fx * texel(x0 + 1, y0 + 1));
-}
-
 void Scene::finalize(AccelKind accel_kind) {
     TriangleInput input{positions, indices};
     auto t0 = std::chrono::steady_clock::now();
@@ -33,9 +18,9 @@ void Scene::finalize(AccelKind accel_kind) {
     for (size_t i = 0; i < materials.size(); ++i) {
         const Material& m = materials[i];
         uint8_t f = 0;
-        if (m.alpha_texture.present() || m.opacity < Material::cutout_threshold) f |= k_cutout;
-        if (m.normal_texture.present() || m.bump_texture.present()) f |= k_perturbs_normal;
-        if (m.albedo_texture.present() || m.specular_texture.present() || m.exponent_texture.present()) f |= k_textured_bsdf;
+        if (m.is_cutout_material()) f |= k_cutout;
+        if (m.perturbs_normal()) f |= k_perturbs_normal;
+        if (m.textures_bsdf()) f |= k_textured_bsdf;
         if (m.alpha_texture.present() || (f & (k_perturbs_normal | k_textured_bsdf))) f |= k_uses_uv;
         material_flags_[i] = f;
     }
@@ -84,13 +69,9 @@ bool intersect_sphere(const Sphere& s, const Ray& ray, float tmax, float& t_out)
 bool Scene::is_cutout(uint32_t prim, float u, float v) const {
     const uint32_t mi = tri_material[prim];
     if (!(material_flags_[mi] & k_cutout)) return false;
-    const Material& m = materials[mi];
-    float coverage = m.opacity;
-    if (m.alpha_texture.present()) {
-        const uint32_t* idx = &indices[size_t(prim) * 3];
-        const Vec2f uv = (1 - u - v) * uvs[idx[0]] + u * uvs[idx[1]] + v * uvs[idx[2]];
-        coverage *= textures[size_t(m.alpha_texture.index)].lookup(m.alpha_texture.map(uv)).r;
-    }
+    const uint32_t* idx = &indices[size_t(prim) * 3];
+    const Vec2f uv = (1 - u - v) * uvs[idx[0]] + u * uvs[idx[1]] + v * uvs[idx[2]];
+    const float coverage = coverage_at(materials[mi], textures, uv);
     // A fixed threshold rather than a stochastic test: the same ray sees the same holes whatever
     // the sampler, thread count or integrator, and shadow rays agree with camera rays.
     return coverage < Material::cutout_threshold;
@@ -184,43 +165,7 @@ Vec3f Scene::mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& 
     const Vec3f e02 = p0 - p2, e12 = p1 - p2;
     const Vec3f dpdu = (d12.y * e02 - d02.y * e12) / det;
     const Vec3f dpdv = (d02.x * e12 - d12.x * e02) / det;
-    // The tangents projected into the shading plane, so interpolated normals stay smooth.
-    Vec3f tu = dpdu - ns * dot(ns, dpdu), tv = dpdv - ns * dot(ns, dpdv);
-    if (!(length_squared(tu) > 0) || !(length_squared(tv) > 0)) return ns;
-    Vec3f n = ns;
-    if (m.normal_texture.present()) {
-        // Tangent space: x along +u, y along +v (flipped with mirrored uvs), z along ns.
-        const Spectrum c = textures[size_t(m.normal_texture.index)].lookup(m.normal_texture.map(uv));
-        const Vec3f t = normalize(tu);
-        Vec3f b = cross(ns, t);
-        if (dot(b, tv) < 0) b = -b;
-        n = t * (2 * c.r - 1) + b * (2 * c.g - 1) + ns * (2 * c.b - 1);
-    }
-    if (m.bump_texture.present()) {
-        // Displacement d = bump_scale * h(u, v) along n: the surface p + d n has tangents
-        // tu + dd/du n and tv + dd/dv n (the dn/du terms are dropped: heights are small), and its
-        // normal is their cross product. Derivatives by central differences one texel wide.
-        const Texture& tex = textures[size_t(m.bump_texture.index)];
-        const TextureRef& ref = m.bump_texture;
-        const Vec2f st = ref.map(uv);
-        const float ds = 0.5f / float(std::max(tex.image.width, 1)), dt = 0.5f / float(std::max(tex.image.height, 1));
-        auto h = [&](float s, float t) { return tex.lookup(Vec2f(s, t)).luminance(); };
-        const float dd_du = m.bump_scale * (h(st.x + ds, st.y) - h(st.x - ds, st.y)) / (2 * ds) * ref.scale.x;
-        const float dd_dv = m.bump_scale * (h(st.x, st.y + dt) - h(st.x, st.y - dt)) / (2 * dt) * ref.scale.y;
-        const float len = length(n);
-        if (len > 0) {
-            const Vec3f nn = n / len;
-            const Vec3f base = cross(tu, tv);
-            const Vec3f bumped = cross(tu + nn * dd_du, tv + nn * dd_dv);
-            n = dot(base, ns) < 0 ? -bumped : bumped;
-        }
-    }
-    // Keep the SurfaceHit contract (ns in the hemisphere of ng); a map that tilts the normal
-    // below the surface is ignored there.
-    const float len2 = length_squared(n);
-    if (!(len2 > 0) || !std::isfinite(len2)) return ns;
-    n = n / std::sqrt(len2);
-    return dot(n, ng) > 1e-4f ? n : ns;
+    return mapped_shading_normal(m, textures, dpdu, dpdv, ns, ng, uv);
 }
 
 bool Scene::occluded(const Ray& ray) const {
@@ -240,29 +185,7 @@ bool Scene::occluded(const Ray& ray) const {
 Bsdf Scene::bsdf_at(const SurfaceHit& hit) const {
     const Material& m = materials[hit.material];
     if (!(material_flags_[hit.material] & k_textured_bsdf)) return m.bsdf;
-    Bsdf b = m.bsdf;
-    if (m.albedo_texture.present()) {
-        Spectrum tex = textures[size_t(m.albedo_texture.index)].lookup(m.albedo_texture.map(hit.uv));
-        std::visit([&](auto& x) {
-            using T = std::decay_t<decltype(x)>;
-            if constexpr (std::is_same_v<T, Lambert>) x.albedo = x.albedo * tex;
-            else if constexpr (std::is_same_v<T, Phong>) x.kd = x.kd * tex;
-            else if constexpr (std::is_same_v<T, Plastic>) x.albedo = x.albedo * tex;
-        }, b);
-    }
-    if (m.specular_texture.present() || m.exponent_texture.present()) {
-        if (Phong* ph = std::get_if<Phong>(&b)) {
-            if (m.specular_texture.present())
-                ph->ks = ph->ks * textures[size_t(m.specular_texture.index)].lookup(m.specular_texture.map(hit.uv));
-            if (m.exponent_texture.present())
-                ph->exponent *= textures[size_t(m.exponent_texture.index)].lookup(m.exponent_texture.map(hit.uv)).r;
-            // kd + ks <= 1 per texel keeps the lobe pair energy-conserving (the loader scales
-            // constant colours the same way).
-            const float total = (ph->kd + ph->ks).max_component();
-            if (total > 1) { ph->kd = ph->kd / total; ph->ks = ph->ks / total; }
-        }
-    }
-    return b;
+    return textured_bsdf(m, textures, hit.uv);
 }
 
 Vec3f offset_ray_origin(const Vec3f& p, const Vec3f& p_error, const Vec3f& ng, const Vec3f& w) {

@@ -1,90 +1,25 @@
 // The scene as integrators see it: all triangles merged into one indexed list behind one
-// accelerator, analytic spheres beside it, materials, lights and the camera.
+// accelerator, analytic spheres beside it, materials, lights and the camera. How to render it
+// (integrator, samples, film) is not part of it: see scene_file/render_settings.h.
 #pragma once
 #include <memory>
 #include <string>
-#include <variant>
 #include <vector>
 #include "accel/accel.h"
 #include "core/diagnostics.h"
 #include "core/image.h"
-#include "film/filter.h"
-#include "film/tonemap.h"
 #include "lights/light.h"
 #include "lights/light_sampler.h"
-#include "materials/bsdf.h"
-#include "samplers/sampler.h"
+#include "materials/material.h"
 #include "scene/camera.h"
 
 namespace neumann {
-
-/// An image texture sampled bilinearly with repeat wrapping; uv (0,0) is the bottom-left corner.
-struct Texture {
-    Image image;
-    std::string path;
-    Spectrum lookup(Vec2f uv) const;
-};
-
-/// A texture as one material slot uses it: which image, and the uv transform of MTL's -s/-o.
-struct TextureRef {
-    int index = -1;  // into Scene::textures, or -1
-    Vec2f scale{1, 1}, offset{0, 0};
-    TextureRef() = default;
-    TextureRef(int i) : index(i) {}  // NOLINT(google-explicit-constructor): an index, identity transform
-    bool present() const { return index >= 0; }
-    Vec2f map(Vec2f uv) const { return {uv.x * scale.x + offset.x, uv.y * scale.y + offset.y}; }
-};
-
-/// A material: a BSDF prototype whose parameters and shading normal may come from textures.
-/// Every map is optional; Scene::finalize records which ones a material has, so that
-/// intersect and bsdf_at do nothing extra for materials without them.
-struct Material {
-    std::string name;
-    Bsdf bsdf;
-    TextureRef albedo_texture;    // multiplies the diffuse albedo (linear RGB)
-    TextureRef alpha_texture;     // coverage in r (raw [0, 1]); times opacity, below 0.5 is a hole
-    float opacity = 1;            // constant coverage; below 0.5 without a map the surface is invisible
-    TextureRef normal_texture;    // tangent-space normal map, raw: (0.5, 0.5, 1) is the unperturbed normal
-    TextureRef bump_texture;      // height map (luminance, raw [0, 1]) ...
-    float bump_scale = 1;         // ... times this, in scene units along the shading normal
-    TextureRef specular_texture;  // multiplies Phong ks (linear RGB)
-    TextureRef exponent_texture;  // multiplies the Phong exponent (r, raw)
-
-    /// Coverage below this makes a hit a hole that closest-hit and shadow rays pass through.
-    static constexpr float cutout_threshold = 0.5f;
-};
 
 struct Sphere {
     Vec3f center;
     float radius;
     uint32_t material;
     int32_t light = -1;  // index into Scene::lights when emissive
-};
-
-using ToneMap = ToneCurve;
-
-/// A key of the scene's integrator block besides "type" and "max_depth", as written. The scene
-/// does not know which parameters an integrator has: the integrator's own declaration
-/// (integrators/params.h) checks these once the integrator is chosen.
-struct IntegratorParamEntry {
-    using Value = std::variant<bool, double, std::string>;
-    std::string name;
-    Value value;
-    SourceLoc key_loc, value_loc;
-};
-
-/// Render settings a scene file carries; command-line options override them.
-struct RenderSettings {
-    std::string integrator = "path";
-    int max_depth = 8;
-    int spp = 16;
-    uint64_t seed = 1;
-    SamplerKind sampler = SamplerKind::Sobol;
-    float exposure = 0;  // in stops
-    ToneMap tonemap = ToneMap::Filmic;
-    FilterKind filter = FilterKind::Box;
-    std::vector<IntegratorParamEntry> integrator_params;  // for the block's own "type"
-    SourceLoc integrator_loc;  // where the block starts (for warnings about it)
 };
 
 /// Everything known about a ray's closest intersection.
@@ -119,7 +54,6 @@ class Scene {
     LightSampler light_sampler;
 
     Camera camera;
-    RenderSettings settings;
     std::string file;  // the scene file it came from
     size_t shape_count = 0;  // shapes as the scene file lists them (a mesh counts once)
     size_t emitting_shape_count = 0;  // those of them that became lights (one per shape, not per triangle)

@@ -6,7 +6,7 @@
 #include <string_view>
 #include "fuzz_scratch.h"
 #include "fuzz_target.h"
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     neumann::fuzz::scratch_folder();

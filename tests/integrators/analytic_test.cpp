@@ -40,9 +40,9 @@ TEST(Furnace, DiffuseSphereShowsItsAlbedo) {
     for (float albedo : {0.5f, 0.8f}) {
         auto scene = scene_from_json(furnace_scene(R"({"type": "diffuse", "albedo": )" + std::to_string(albedo) + "}"));
         ASSERT_TRUE(scene);
-        Estimate on = region_estimate(*scene, "path", 8, 16, 16, [](int x, int y) { return on_sphere(x, y, 32); });
+        Estimate on = region_estimate(scene, "path", 8, 16, 16, [](int x, int y) { return on_sphere(x, y, 32); });
         expect_agrees(on, albedo, 0.004, "diffuse sphere");
-        Estimate off = region_estimate(*scene, "path", 2, 16, 4, [](int x, int y) { return off_sphere(x, y, 32); });
+        Estimate off = region_estimate(scene, "path", 2, 16, 4, [](int x, int y) { return off_sphere(x, y, 32); });
         EXPECT_NEAR(off.mean, 1.0, 1e-6) << "background must be exactly the environment";
     }
 }
@@ -53,7 +53,7 @@ TEST(Furnace, SmoothGlassAndMirrorAreLossless) {
     for (const char* m : {R"({"type": "dielectric", "ior": 1.5})", R"({"type": "mirror"})"}) {
         auto scene = scene_from_json(furnace_scene(m));
         ASSERT_TRUE(scene);
-        Estimate on = region_estimate(*scene, "path", 8, 64, 12, [](int x, int y) { return on_sphere(x, y, 32); });
+        Estimate on = region_estimate(scene, "path", 8, 64, 12, [](int x, int y) { return on_sphere(x, y, 32); });
         expect_agrees(on, 1.0, 0.004, m);
     }
 }
@@ -68,10 +68,10 @@ TEST(Furnace, RoughConductorMatchesItsDirectionalAlbedo) {
     ASSERT_TRUE(scene);
     // The centre pixel sees the sphere at normal incidence; average the albedo over a small disc.
     auto centre = [](int x, int y) { return std::abs(x - 16) <= 1 && std::abs(y - 16) <= 1; };
-    Estimate e = region_estimate(*scene, "path", 256, 16, 16, centre);
+    Estimate e = region_estimate(scene, "path", 256, 16, 16, centre);
     // The 3x3 centre pixels see wo within ~1.5 degrees of the normal, where E is flat (even in theta_o:
     // E(cos 1.5 deg) is 3e-5 below E(1) at alpha 0.3, a hundredth of the largest SE the test accepts).
-    const double alpha = 0.3;  // "roughness" is GGX alpha (scene_loader)
+    const double alpha = 0.3;  // "roughness" is GGX alpha (scene_file/materials_reader.cpp)
     const double expected = neumann::stat::ggx::albedo(1.0, alpha);
     EXPECT_NEAR(neumann::stat::ggx::albedo(std::cos(1.5 * neumann::stat::ggx::pi / 180), alpha), expected, 1e-4);
     EXPECT_LT(expected, 0.9);  // 0.877: visibly below 1, so a lossless result fails
@@ -86,7 +86,7 @@ TEST(ClosedBox, NeumannSeriesTruncatedAtMaxDepth) {
     ASSERT_TRUE(scene);
     for (int n : {0, 1, 2, 5}) {
         double expected = Le * (1 - std::pow(double(rho), n + 1)) / (1 - rho);
-        Estimate e = region_estimate(*scene, "path", 16, n, 16, [](int, int) { return true; });
+        Estimate e = region_estimate(scene, "path", 16, n, 16, [](int, int) { return true; });
         expect_agrees(e, expected, 0.004, "closed box depth " + std::to_string(n));
         // The neighbouring depths differ by Le rho^(n+1) >= 0.1 * expected: a test at this SE tells them apart.
         EXPECT_GT(std::abs(e.mean - Le * (1 - std::pow(double(rho), n + 2)) / (1 - rho)), 6 * e.se) << "depth " << n;
@@ -101,7 +101,7 @@ TEST(ClosedSphere, TwoSidedWallGivesTheTruncatedNeumannSeries) {
     ASSERT_TRUE(scene);
     for (int n : {0, 1, 2, 5}) {
         double expected = Le * (1 - std::pow(double(rho), n + 1)) / (1 - rho);
-        Estimate e = region_estimate(*scene, "path", 16, n, 16, [](int, int) { return true; });
+        Estimate e = region_estimate(scene, "path", 16, n, 16, [](int, int) { return true; });
         expect_agrees(e, expected, 0.004, "closed sphere depth " + std::to_string(n));
         EXPECT_GT(std::abs(e.mean - Le * (1 - std::pow(double(rho), n + 2)) / (1 - rho)), 6 * e.se) << "depth " << n;
     }
@@ -113,14 +113,14 @@ TEST(ClosedSphere, OneSidedWallIsBlackFromInsideAndUnchangedOutside) {
     auto inside = scene_from_json(closed_emitting_sphere_json(0.5f, 0.6f, false));
     ASSERT_TRUE(inside);
     for (int n : {0, 2}) {
-        const Image img = render(*inside, "path", 4, 1, n).image;
+        const Image img = render(inside, "path", 4, 1, n).image;
         for (const Spectrum& v : img.pixels) EXPECT_TRUE(v.is_black()) << "depth " << n;
     }
     for (bool two_sided : {false, true}) {
         auto outside = scene_from_json(R"({"camera": {"position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 5, "resolution": [8, 8]},
           "shapes": [{"type": "sphere", "radius": 1, "emission": [3, 2, 1], "two_sided": )" + std::string(two_sided ? "true" : "false") + "}]}");
         ASSERT_TRUE(outside);
-        for (const Spectrum& v : render(*outside, "path", 4, 1, 0).image.pixels) {
+        for (const Spectrum& v : render(outside, "path", 4, 1, 0).image.pixels) {
             EXPECT_FLOAT_EQ(v.r, 3); EXPECT_FLOAT_EQ(v.g, 2); EXPECT_FLOAT_EQ(v.b, 1);
         }
     }
@@ -139,7 +139,7 @@ TEST(DirectLighting, DiffusePlaneUnderPointLight) {
     ASSERT_TRUE(scene);
     const double d2 = double(h) * h + double(off) * off;
     const double expected = rho / pi * I * (h / std::sqrt(d2)) / d2;
-    Estimate e = region_estimate(*scene, "path", 4, 1, 4, [](int, int) { return true; });
+    Estimate e = region_estimate(scene, "path", 4, 1, 4, [](int, int) { return true; });
     EXPECT_NEAR(e.mean, expected, 2e-3 * expected) << "point light is deterministic up to pixel jitter";
 }
 
@@ -163,7 +163,7 @@ TEST(DirectLighting, DiffusePlaneUnderLargeSquareEmitter) {
       ]
     })");
     ASSERT_TRUE(scene);
-    Estimate e = region_estimate(*scene, "path", 64, 1, 16, [](int, int) { return true; });
+    Estimate e = region_estimate(scene, "path", 64, 1, 16, [](int, int) { return true; });
     expect_agrees(e, expected, 0.004, "square emitter");
 }
 
@@ -172,7 +172,7 @@ TEST(DirectLighting, EmitterSeenDirectlyShowsItsRadianceOnItsFrontOnly) {
     auto front = scene_from_json(R"({"camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 10, "resolution": [8, 8]}, )" + shapes + "}");
     auto back = scene_from_json(R"({"camera": {"position": [0, 0, -3], "look_at": [0, 0, 0], "fov": 10, "resolution": [8, 8]}, )" + shapes + "}");
     ASSERT_TRUE(front && back);
-    Image f = render(*front, "path", 4, 1, 0).image, b = render(*back, "path", 4, 1, 0).image;
+    Image f = render(front, "path", 4, 1, 0).image, b = render(back, "path", 4, 1, 0).image;
     for (const Spectrum& v : f.pixels) { EXPECT_FLOAT_EQ(v.r, 3); EXPECT_FLOAT_EQ(v.g, 2); EXPECT_FLOAT_EQ(v.b, 1); }
     for (const Spectrum& v : b.pixels) EXPECT_TRUE(v.is_black());
 }

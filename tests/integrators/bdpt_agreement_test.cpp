@@ -40,11 +40,11 @@ TEST(Agreement, LightTracerMatchesPathTracerWhereItCanSee) {
     for (const Case& c : cases()) {
         auto scene = scene_from_json(c.json);
         ASSERT_TRUE(scene);
-        auto mask = light_tracing_visible(*scene);
+        auto mask = light_tracing_visible(*scene.scene);
         PathIntegrator path;
         LightTracerIntegrator light;
-        BlockStats ref = block_stats(*scene, path, c.spp_path, kDepth, kRuns, kBlocks, mask, 100);
-        BlockStats lt = block_stats(*scene, light, c.spp_light, kDepth, kRuns, kBlocks, mask, 200);
+        BlockStats ref = block_stats(scene, path, c.spp_path, kDepth, kRuns, kBlocks, mask, 100);
+        BlockStats lt = block_stats(scene, light, c.spp_light, kDepth, kRuns, kBlocks, mask, 200);
         Agreement g = compare(lt, ref);
         EXPECT_TRUE(agrees(g)) << c.name << ": " << describe(g);
         // The between-run estimate of the light tracer's standard error itself scatters by about
@@ -53,11 +53,11 @@ TEST(Agreement, LightTracerMatchesPathTracerWhereItCanSee) {
         // Negative control: every splat scaled by (1 + 1/W), the classic normalisation slip, in
         // every scene. The test must have the power to see it: the slip is at least five standard
         // errors of the whole-image mean (a noisier run fails rather than skipping the control).
-        const float slip = 1.0f / float(scene->camera.width());
+        const float slip = 1.0f / float(scene.scene->camera.width());
         EXPECT_LT(5 * g.image_rel_se, slip) << c.name << ": too noisy for the splat control";
         LightTracerIntegrator broken;
         broken.test_hooks.splat_scale = 1 + slip;
-        Agreement gb = compare(block_stats(*scene, broken, c.spp_light, kDepth, kRuns, kBlocks, mask, 200), ref);
+        Agreement gb = compare(block_stats(scene, broken, c.spp_light, kDepth, kRuns, kBlocks, mask, 200), ref);
         EXPECT_FALSE(agrees(gb)) << c.name << " (splat x(1+1/W) must be rejected): " << describe(gb);
     }
 }
@@ -66,22 +66,22 @@ TEST(Agreement, BdptMatchesPathTracerEverywhere) {
     for (const Case& c : cases()) {
         auto scene = scene_from_json(c.json);
         ASSERT_TRUE(scene);
-        std::vector<bool> all(size_t(scene->camera.width() * scene->camera.height()), true);
+        std::vector<bool> all(size_t(scene.scene->camera.width() * scene.scene->camera.height()), true);
         PathIntegrator path;
         BdptIntegrator bdpt;
-        BlockStats ref = block_stats(*scene, path, c.spp_path, kDepth, kRuns, kBlocks, all, 300);
-        BlockStats bd = block_stats(*scene, bdpt, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400);
+        BlockStats ref = block_stats(scene, path, c.spp_path, kDepth, kRuns, kBlocks, all, 300);
+        BlockStats bd = block_stats(scene, bdpt, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400);
         Agreement g = compare(bd, ref);
         EXPECT_TRUE(agrees(g)) << c.name << ": " << describe(g);
         EXPECT_LT(g.image_rel_se, 0.015) << c.name << ": too noisy to be a test";
         BdptIntegrator broken;
         broken.test_hooks.light_side_mis_power = 1;  // power dropped on one half of the ratio walk
-        Agreement gb = compare(block_stats(*scene, broken, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400), ref);
+        Agreement gb = compare(block_stats(scene, broken, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400), ref);
         EXPECT_FALSE(agrees(gb)) << c.name << " (MIS power dropped on the light side must be rejected): " << describe(gb);
         if (!c.bdpt_splat_control) continue;
         BdptIntegrator broken_splat;
-        broken_splat.test_hooks.splat_scale = 1 + 1.0f / float(scene->camera.width());
-        Agreement gs = compare(block_stats(*scene, broken_splat, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400), ref);
+        broken_splat.test_hooks.splat_scale = 1 + 1.0f / float(scene.scene->camera.width());
+        Agreement gs = compare(block_stats(scene, broken_splat, c.spp_bdpt, kDepth, kRuns, kBlocks, all, 400), ref);
         EXPECT_FALSE(agrees(gs)) << c.name << " (splat x(1+1/W) must be rejected): " << describe(gs);
     }
 }
@@ -91,11 +91,11 @@ TEST(Agreement, LightTracerAndBdptAgreeOnPointLightCausticsPathTracingCannotSee)
     // light seen through a delta BSDF), but light tracing and BDPT both do.
     auto scene = scene_from_json(small_cornell("point", false));
     ASSERT_TRUE(scene);
-    auto mask = light_tracing_visible(*scene);
+    auto mask = light_tracing_visible(*scene.scene);
     LightTracerIntegrator light;
     BdptIntegrator bdpt;
-    BlockStats lt = block_stats(*scene, light, 32, kDepth, kRuns, kBlocks, mask, 500);
-    BlockStats bd = block_stats(*scene, bdpt, 8, kDepth, kRuns, kBlocks, mask, 600);
+    BlockStats lt = block_stats(scene, light, 32, kDepth, kRuns, kBlocks, mask, 500);
+    BlockStats bd = block_stats(scene, bdpt, 8, kDepth, kRuns, kBlocks, mask, 600);
     Agreement g = compare(bd, lt);
     EXPECT_TRUE(agrees(g)) << describe(g);
     // Small error bars per block as well as for the image: the caustic covers only a few blocks.
@@ -103,7 +103,7 @@ TEST(Agreement, LightTracerAndBdptAgreeOnPointLightCausticsPathTracingCannotSee)
     EXPECT_LT(g.max_rel_se, 0.05) << "too noisy to be a test: " << describe(g);
     // The caustic is really there: path tracing misses it and is rejected by the same test.
     PathIntegrator path;
-    Agreement gp = compare(block_stats(*scene, path, 32, kDepth, kRuns, kBlocks, mask, 700), lt);
+    Agreement gp = compare(block_stats(scene, path, 32, kDepth, kRuns, kBlocks, mask, 700), lt);
     EXPECT_FALSE(agrees(gp)) << "path tracing should miss the caustic: " << describe(gp);
 }
 
@@ -122,18 +122,18 @@ TEST(Agreement, LightTracerMatchesPathTracerOnInterpolatedNormals) {
                  {"type": "teapot", "subdivisions": 1, "material": "tea", "transform": {"scale": 0.5}}],
       "lights": [{"type": "point", "position": [1.5, 3, 2], "intensity": 8}]})");
     ASSERT_TRUE(scene);
-    auto mask = light_tracing_visible(*scene);
+    auto mask = light_tracing_visible(*scene.scene);
     PathIntegrator path;
     LightTracerIntegrator light;
     const int spp = 64;
-    BlockStats ref = block_stats(*scene, path, spp, 3, kRuns, kBlocks, mask, 900);
-    Agreement g = compare(block_stats(*scene, light, spp, 3, kRuns, kBlocks, mask, 800), ref);
+    BlockStats ref = block_stats(scene, path, spp, 3, kRuns, kBlocks, mask, 900);
+    Agreement g = compare(block_stats(scene, light, spp, 3, kRuns, kBlocks, mask, 800), ref);
     EXPECT_TRUE(agrees(g)) << describe(g);
     EXPECT_LT(g.image_rel_se, 0.03) << "too noisy to be a test: " << describe(g);
     // Negative control: light paths without the adjoint factor (their BSDF values and sampled
     // weights as in radiance mode) are rejected.
     LightTracerIntegrator broken;
     broken.test_hooks.drop_shading_normal_correction = true;
-    Agreement gb = compare(block_stats(*scene, broken, spp, 3, kRuns, kBlocks, mask, 800), ref);
+    Agreement gb = compare(block_stats(scene, broken, spp, 3, kRuns, kBlocks, mask, 800), ref);
     EXPECT_FALSE(agrees(gb)) << "light paths without the shading-normal correction must be rejected: " << describe(gb);
 }

@@ -11,7 +11,7 @@ namespace {
 
 const float kLe = 0.5f, kRho = 0.6f;
 
-std::unique_ptr<Scene> closed_box() {
+LoadedScene closed_box() {
     return scene_from_json(closed_emitting_box_json(kLe, kRho));
 }
 
@@ -21,8 +21,8 @@ double series(int from, int to) {
     return s;
 }
 
-Estimate estimate(const Scene& scene, const Integrator& integ, int spp, int depth, int runs) {
-    std::vector<bool> all(size_t(scene.camera.width() * scene.camera.height()), true);
+Estimate estimate(const LoadedScene& scene, const Integrator& integ, int spp, int depth, int runs) {
+    std::vector<bool> all(size_t(scene.scene->camera.width() * scene.scene->camera.height()), true);
     BlockStats st = block_stats(scene, integ, spp, depth, runs, 1, all, 1000);
     return Estimate{st.image_mean, st.image_se, runs};
 }
@@ -34,7 +34,7 @@ TEST(ClosedBoxBidirectional, BdptGivesTheTruncatedNeumannSeries) {
     ASSERT_TRUE(scene);
     BdptIntegrator bdpt;
     for (int n : {0, 1, 2, 5}) {
-        Estimate e = estimate(*scene, bdpt, 8, n, 8);
+        Estimate e = estimate(scene, bdpt, 8, n, 8);
         expect_agrees(e, series(0, n), 0.004, "bdpt closed box depth " + std::to_string(n));
         if (n > 0) {
             EXPECT_GT(std::abs(e.mean - series(0, n + 1)), 6 * e.se) << "depth " << n;
@@ -47,14 +47,14 @@ TEST(ClosedBoxBidirectional, LightTracingGivesTheSeriesWithoutDirectEmission) {
     ASSERT_TRUE(scene);
     LightTracerIntegrator light;
     for (int n : {1, 2, 5}) {
-        Estimate e = estimate(*scene, light, 192, n, 16);
+        Estimate e = estimate(scene, light, 192, n, 16);
         expect_agrees(e, series(1, n), 0.006, "light closed box depth " + std::to_string(n));
         EXPECT_GT(std::abs(e.mean - series(1, n + 1)), 6 * e.se) << "depth " << n;
     }
     // Negative control: splats scaled by (1 + 1/W).
     LightTracerIntegrator broken;
-    broken.test_hooks.splat_scale = 1 + 1.0f / float(scene->camera.width());
-    Estimate b = estimate(*scene, broken, 192, 2, 16);
+    broken.test_hooks.splat_scale = 1 + 1.0f / float(scene.scene->camera.width());
+    Estimate b = estimate(scene, broken, 192, 2, 16);
     EXPECT_GT(std::abs(b.mean - series(1, 2)), 4 * b.se) << "the mis-scaled splat must be rejected";
 }
 
@@ -65,7 +65,7 @@ TEST(ClosedSphereBidirectional, BdptGivesTheTruncatedNeumannSeries) {
     ASSERT_TRUE(scene);
     BdptIntegrator bdpt;
     for (int n : {0, 1, 2, 5}) {
-        Estimate e = estimate(*scene, bdpt, 8, n, 8);
+        Estimate e = estimate(scene, bdpt, 8, n, 8);
         expect_agrees(e, series(0, n), 0.004, "bdpt closed sphere depth " + std::to_string(n));
         if (n > 0) {
             EXPECT_GT(std::abs(e.mean - series(0, n + 1)), 6 * e.se) << "depth " << n;
@@ -78,9 +78,9 @@ TEST(ClosedSphereBidirectional, LightTracingGivesTheSeriesWithoutDirectEmission)
     ASSERT_TRUE(scene);
     LightTracerIntegrator light;
     // Depth 0 is the emission itself, which light tracing never sees.
-    for (const Spectrum& v : render(*scene, "light", 4, 1, 0).image.pixels) EXPECT_TRUE(v.is_black());
+    for (const Spectrum& v : render(scene, "light", 4, 1, 0).image.pixels) EXPECT_TRUE(v.is_black());
     for (int n : {1, 2, 5}) {
-        Estimate e = estimate(*scene, light, 192, n, 16);
+        Estimate e = estimate(scene, light, 192, n, 16);
         expect_agrees(e, series(1, n), 0.006, "light closed sphere depth " + std::to_string(n));
         EXPECT_GT(std::abs(e.mean - series(1, n + 1)), 6 * e.se) << "depth " << n;
     }

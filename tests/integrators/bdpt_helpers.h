@@ -89,17 +89,17 @@ struct BlockStats {
     double image_mean = 0, image_se = 0;
 };
 
-inline BlockStats block_stats(const Scene& scene, const Integrator& integ, int spp, int max_depth, int runs, int blocks,
+inline BlockStats block_stats(const LoadedScene& scene, const Integrator& integ, int spp, int max_depth, int runs, int blocks,
                               const std::vector<bool>& mask, uint64_t seed_base) {
-    const int w = scene.camera.width(), h = scene.camera.height();
+    const int w = scene.scene->camera.width(), h = scene.scene->camera.height();
     const int nb = blocks * blocks;
     std::vector<std::vector<double>> per_run(size_t(runs), std::vector<double>(size_t(nb + 1), 0));
     for (int k = 0; k < runs; ++k) {
-        RenderOptions opt;
+        RenderOptions opt = options_for(scene);
         opt.spp = spp;
         opt.seed = stat::test_seed(seed_base) + uint64_t(k);
         opt.max_depth = max_depth;
-        RenderResult r = integ.render(scene, opt);
+        RenderResult r = integ.render(*scene.scene, opt);
         EXPECT_EQ(r.invalid_samples, 0u);
         std::vector<double> sum(size_t(nb + 1), 0);
         std::vector<int> cnt(size_t(nb + 1), 0);

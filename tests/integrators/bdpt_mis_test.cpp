@@ -61,13 +61,13 @@ TEST(BdptMis, WeightsOfAllStrategiesSumToOne) {
     for (const std::string& json : {small_cornell("area"), small_cornell("point"), small_cornell("spot"), env_scene()}) {
         auto scene = scene_from_json(json);
         ASSERT_TRUE(scene);
-        SumCheck c = check_sums(*scene, nullptr, 300);
+        SumCheck c = check_sums(*scene.scene, nullptr, 300);
         EXPECT_GT(c.paths, 200);
         EXPECT_LT(c.max_error, 2e-3) << "weights must sum to 1";
         EXPECT_LT(c.max_walk_mismatch, 2e-3) << "stored and recomputed densities disagree";
         BdptTestHooks broken;
         broken.light_side_mis_power = 1;
-        SumCheck b = check_sums(*scene, &broken, 300);
+        SumCheck b = check_sums(*scene.scene, &broken, 300);
         EXPECT_GT(b.max_error, 0.05) << "the broken heuristic must not sum to 1";
     }
 }
@@ -81,14 +81,14 @@ TEST(BdptMis, BalanceHeuristicAlsoSumsToOne) {
     int checked = 0;
     for (int i = 0; i < 200; ++i) {
         sampler.start_pixel_sample(i % 24, i / 24 % 24, i);
-        Ray ray = scene->camera.generate_ray({float(i % 24) + 0.5f, float(i / 24 % 24) + 0.5f}, {0.5f, 0.5f});
+        Ray ray = scene.scene->camera.generate_ray({float(i % 24) + 0.5f, float(i / 24 % 24) + 0.5f}, {0.5f, 0.5f});
         uint64_t rays = 0;
-        int nc = generate_camera_subpath(*scene, ray, sampler, 6, cam.data(), rays);
+        int nc = generate_camera_subpath(*scene.scene, ray, sampler, 6, cam.data(), rays);
         if (nc < 3 || !cam[size_t(nc - 1)].is_light()) continue;
         std::vector<PathVertex> full;
         for (int k = nc - 1; k >= 0; --k) full.push_back(cam[size_t(k)]);
         double sum = 0;
-        for (float v : strategy_weights(*scene, full, 1)) sum += v;
+        for (float v : strategy_weights(*scene.scene, full, 1)) sum += v;
         EXPECT_NEAR(sum, 1.0, 2e-3);
         ++checked;
     }

@@ -65,15 +65,15 @@ struct Runs {
     std::map<int, Series> weighted_sum;
 };
 
-Runs render_runs(const BdptIntegrator& bdpt, const Scene& scene, int spp) {
+Runs render_runs(const BdptIntegrator& bdpt, const LoadedScene& scene, int spp) {
     Runs out;
     for (int k = 0; k < kRuns; ++k) {
-        RenderOptions opt;
+        RenderOptions opt = options_for(scene);
         opt.spp = spp;
         opt.max_depth = kDepth;
         opt.seed = neumann::stat::test_seed(900) + uint64_t(k);
         std::vector<StrategyImage> st;
-        RenderResult r = bdpt.render_with_strategies(scene, opt, st);
+        RenderResult r = bdpt.render_with_strategies(*scene.scene, opt, st);
         EXPECT_EQ(r.invalid_samples, 0u);
         std::map<int, double> wsum;
         for (const StrategyImage& si : st) {
@@ -116,7 +116,7 @@ TEST(BdptStrategies, EveryStrategyAloneConvergesToTheSameImage) {
     auto scene = scene_from_json(diffuse_box(kRes));
     ASSERT_TRUE(scene);
     BdptIntegrator bdpt;
-    const Runs r = render_runs(bdpt, *scene, kSpp);
+    const Runs r = render_runs(bdpt, scene, kSpp);
     int compared = 0;
     for (const auto& [st, series] : r.unweighted) {
         const auto [s, t] = st;
@@ -134,7 +134,7 @@ TEST(BdptStrategies, EveryStrategyAloneConvergesToTheSameImage) {
     // of the samples, which still meets the 1 % bound: fewer samples can only hide an error.
     BdptIntegrator broken;
     broken.test_hooks.splat_scale = 1.1f;
-    const Runs b = render_runs(broken, *scene, kSpp / 4);
+    const Runs b = render_runs(broken, scene, kSpp / 4);
     for (int n = 3; n <= kDepth + 2; ++n) {
         Comparison c = compare(b, n - 1, 1);
         EXPECT_FALSE(c.agrees()) << "splat x1.1 must be rejected, " << describe(n - 1, 1, c);

@@ -30,17 +30,17 @@ size_t differing_pixels(const Image& a, const Image& b) {
     return n;
 }
 
-RenderResult render_with(const Scene& scene, const std::string& name, int spp, uint64_t seed, int threads,
+RenderResult render_with(const LoadedScene& scene, const std::string& name, int spp, uint64_t seed, int threads,
                          int max_pass_spp = 4096) {
     auto integ = make_integrator(name);
     EXPECT_TRUE(integ) << name;
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = spp;
     opt.seed = seed;
     opt.max_depth = 5;
     opt.max_pass_spp = max_pass_spp;
     set_thread_count(threads);
-    RenderResult r = integ->render(scene, opt);
+    RenderResult r = integ->render(*scene.scene, opt);
     set_thread_count(0);
     return r;
 }
@@ -51,18 +51,18 @@ TEST(Determinism, CornellBoxPathTracingIsIndependentOfThreads) {
     Diagnostics diag;
     auto scene = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/cornell-box.json", diag);
     ASSERT_TRUE(scene) << diag.to_string();
-    CameraDesc d = scene->camera.desc();
+    CameraDesc d = scene.scene->camera.desc();
     d.width = 48;
     d.height = 48;
-    scene->camera = Camera(d);
+    scene.scene->camera = Camera(d);
     set_thread_count(1);
-    RenderResult a = render(*scene, "path", 8, 7, 8);
+    RenderResult a = render(scene, "path", 8, 7, 8);
     set_thread_count(2);
-    RenderResult b = render(*scene, "path", 8, 7, 8);
+    RenderResult b = render(scene, "path", 8, 7, 8);
     set_thread_count(0);
     EXPECT_EQ(differing_pixels(a.image, b.image), 0u);
     // And a different seed does change it (the test would pass trivially on a black image).
-    RenderResult c = render(*scene, "path", 8, 8, 8);
+    RenderResult c = render(scene, "path", 8, 8, 8);
     EXPECT_GT(differing_pixels(a.image, c.image), a.image.pixels.size() / 2);
 }
 
@@ -72,19 +72,19 @@ TEST_P(EveryIntegrator, BitIdenticalForAnyThreadCountPassSplitAndRerun) {
     auto scene = scene_from_json(kScene);
     ASSERT_TRUE(scene);
     const std::string name = GetParam();
-    const RenderResult ref = render_with(*scene, name, 6, 3, 1);
+    const RenderResult ref = render_with(scene, name, 6, 3, 1);
     double sum = 0;
     for (const Spectrum& p : ref.image.pixels) sum += p.average();
     ASSERT_GT(sum, 0) << name << ": a black image proves nothing";
     for (int threads : {2, 3, 2})  // 2 twice: a rerun with the same thread count
-        EXPECT_EQ(differing_pixels(ref.image, render_with(*scene, name, 6, 3, threads).image), 0u)
+        EXPECT_EQ(differing_pixels(ref.image, render_with(scene, name, 6, 3, threads).image), 0u)
             << name << " with " << threads << " threads";
     // One sample per pass instead of passes that grow: the splats' order is fixed by the samples.
-    EXPECT_EQ(differing_pixels(ref.image, render_with(*scene, name, 6, 3, 2, 1).image), 0u) << name << ", passes of 1 spp";
+    EXPECT_EQ(differing_pixels(ref.image, render_with(scene, name, 6, 3, 2, 1).image), 0u) << name << ", passes of 1 spp";
     // Another seed changes the image: almost everywhere for the transport integrators, along
     // edges (where the pixel's samples straddle two surfaces) for the first-hit debug views.
     const bool transport = name == "path" || name == "light" || name == "bdpt";
-    EXPECT_GT(differing_pixels(ref.image, render_with(*scene, name, 6, 4, 2).image), transport ? ref.image.pixels.size() / 4 : 10)
+    EXPECT_GT(differing_pixels(ref.image, render_with(scene, name, 6, 4, 2).image), transport ? ref.image.pixels.size() / 4 : 10)
         << name << ": another seed must change the image";
 }
 
@@ -96,14 +96,14 @@ INSTANTIATE_TEST_SUITE_P(All, EveryIntegrator, ::testing::ValuesIn(integrator_na
 TEST(Cancellation, StopsInsideAPassAndDropsIt) {
     auto scene = scene_from_json(kScene);
     ASSERT_TRUE(scene);
-    CameraDesc d = scene->camera.desc();
+    CameraDesc d = scene.scene->camera.desc();
     d.width = 1024;
     d.height = 1024;  // one pass of BDPT takes seconds here
-    scene->camera = Camera(d);
+    scene.scene->camera = Camera(d);
     for (const char* name : {"bdpt", "path", "light"}) {
         auto integ = make_integrator(name);
         std::atomic<bool> cancel{false};
-        RenderOptions opt;
+        RenderOptions opt = options_for(scene);
         opt.spp = 1 << 20;
         opt.seed = 5;
         opt.max_depth = 5;
@@ -113,7 +113,7 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
             cancel.store(true);
         });
         const auto t0 = std::chrono::steady_clock::now();
-        RenderResult r = integ->render(*scene, opt);
+        RenderResult r = integ->render(*scene.scene, opt);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         stopper.join();
         EXPECT_TRUE(r.cancelled) << name;
@@ -122,7 +122,7 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
         if (r.spp > 0) {
             opt.cancel = nullptr;
             opt.spp = r.spp;
-            RenderResult straight = integ->render(*scene, opt);
+            RenderResult straight = integ->render(*scene.scene, opt);
             EXPECT_EQ(differing_pixels(r.image, straight.image), 0u) << name << " after " << r.spp << " spp";
         } else {
             for (const Spectrum& p : r.image.pixels) ASSERT_TRUE(p == Spectrum(0.0f)) << name;

@@ -36,7 +36,7 @@ TEST(DirectLight, PointLightOverDiffuseFloorIsTheClosedForm) {
     auto scene = scene_from_json(lit_floor(false));
     ASSERT_TRUE(scene);
     uint64_t rays = 0;
-    Spectrum L = direct_at_floor(*scene, {0.3f, 0.2f, 0.4f}, rays);
+    Spectrum L = direct_at_floor(*scene.scene, {0.3f, 0.2f, 0.4f}, rays);
     EXPECT_EQ(rays, 1u) << "one shadow ray";
     const double d2 = 0.2 * 0.2 + 0.9 * 0.9 + 0.1 * 0.1, cos_theta = 0.9 / std::sqrt(d2);
     const double expected = 3 * (0.5 / pi) * cos_theta * 2 / d2;
@@ -47,6 +47,6 @@ TEST(DirectLight, HiddenLightAddsNothing) {
     auto scene = scene_from_json(lit_floor(true));
     ASSERT_TRUE(scene);
     uint64_t rays = 0;
-    EXPECT_TRUE(direct_at_floor(*scene, {0.3f, 0.2f, 0.4f}, rays).is_black());
+    EXPECT_TRUE(direct_at_floor(*scene.scene, {0.3f, 0.2f, 0.4f}, rays).is_black());
     EXPECT_EQ(rays, 1u);
 }

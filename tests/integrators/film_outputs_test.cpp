@@ -26,10 +26,10 @@ const char* bright_emitter_scene = R"({
   ]
 })";
 
-RenderResult render_with(const Scene& scene, const std::string& integrator, const RenderOptions& opt) {
+RenderResult render_with(const LoadedScene& scene, const std::string& integrator, const RenderOptions& opt) {
     auto integ = make_integrator(integrator);
     EXPECT_TRUE(integ != nullptr) << integrator;
-    return integ->render(scene, opt);
+    return integ->render(*scene.scene, opt);
 }
 
 float max_component(const Image& img) {
@@ -59,14 +59,14 @@ TEST(Clamp, ScalesDownToTheLimitKeepingTheHue) {
 TEST(Clamp, PathTracedPixelsStayAtOrBelowTheLimit) {
     auto scene = scene_from_json(bright_emitter_scene);
     ASSERT_TRUE(scene);
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = 4;
     opt.max_depth = 3;
     const float limit = 4;
-    const RenderResult free = render_with(*scene, "path", opt);
+    const RenderResult free = render_with(scene, "path", opt);
     EXPECT_GT(max_component(free.image), 10 * limit) << "the scene must have samples above the limit";
     opt.clamp = limit;
-    const RenderResult clamped = render_with(*scene, "path", opt);
+    const RenderResult clamped = render_with(scene, "path", opt);
     EXPECT_LE(max_component(clamped.image), limit);
     EXPECT_GT(max_component(clamped.image), 0.5f * limit);
 }
@@ -91,12 +91,12 @@ TEST(Clamp, LightPathSplatsAreClampedOneByOne) {
     auto scene = scene_from_json(bright_emitter_scene);
     ASSERT_TRUE(scene);
     for (const char* integrator : {"light", "bdpt"}) {
-        RenderOptions opt;
+        RenderOptions opt = options_for(scene);
         opt.spp = 4;
         opt.max_depth = 3;
-        const RenderResult free = render_with(*scene, integrator, opt);
+        const RenderResult free = render_with(scene, integrator, opt);
         opt.clamp = 4;
-        const RenderResult clamped = render_with(*scene, integrator, opt);
+        const RenderResult clamped = render_with(scene, integrator, opt);
         EXPECT_LT(max_component(clamped.image), 0.5f * max_component(free.image)) << integrator;
         EXPECT_LT(total(clamped.image), 0.9 * total(free.image)) << integrator;
     }
@@ -116,12 +116,12 @@ double window_total(const Image& img, const CropWindow& w) {
 TEST(Crop, PathTracedCropIsBitForBitThatWindowOfTheFullRender) {
     auto scene = scene_from_json(bright_emitter_scene);
     ASSERT_TRUE(scene);
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = 3;
     opt.max_depth = 3;
-    const RenderResult full = render_with(*scene, "path", opt);
+    const RenderResult full = render_with(scene, "path", opt);
     opt.crop = {5, 3, 29, 22};  // not aligned with the 16-pixel tiles
-    const RenderResult crop = render_with(*scene, "path", opt);
+    const RenderResult crop = render_with(scene, "path", opt);
     ASSERT_EQ(crop.image.width, 24);
     ASSERT_EQ(crop.image.height, 19);
     EXPECT_EQ(crop.samples, 24u * 19u * 3u);
@@ -138,13 +138,13 @@ TEST(Crop, LightPathsOfACropKeepTheBrightnessOfTheFullRender) {
     ASSERT_TRUE(scene);
     const CropWindow w{4, 6, 20, 22};
     for (const char* integrator : {"light", "bdpt"}) {
-        RenderOptions opt;
+        RenderOptions opt = options_for(scene);
         opt.spp = 64;
         opt.max_depth = 1;
         opt.clamp = 50;  // tames the emitter's fireflies: the totals vary by about 1.5 % between seeds
-        const RenderResult full = render_with(*scene, integrator, opt);
+        const RenderResult full = render_with(scene, integrator, opt);
         opt.crop = w;
-        const RenderResult crop = render_with(*scene, integrator, opt);
+        const RenderResult crop = render_with(scene, integrator, opt);
         const double expected = window_total(full.image, w);
         const double got = window_total(crop.image, {0, 0, w.width(), w.height()});
         EXPECT_NEAR(got / expected, 1.0, 0.1) << integrator;  // without the correction: 0.26
@@ -167,13 +167,13 @@ TEST(Layers, TheImageIsBitForBitTheSameWithAndWithoutLayers) {
     auto scene = scene_from_json(bright_emitter_scene);
     ASSERT_TRUE(scene);
     for (const char* integrator : {"path", "light", "bdpt", "ao"}) {
-        RenderOptions opt;
+        RenderOptions opt = options_for(scene);
         opt.spp = 2;
         opt.max_depth = 3;
-        const RenderResult plain = render_with(*scene, integrator, opt);
+        const RenderResult plain = render_with(scene, integrator, opt);
         EXPECT_TRUE(plain.layers.empty());
         opt.layers = {true, true, true, true, true};
-        const RenderResult with = render_with(*scene, integrator, opt);
+        const RenderResult with = render_with(scene, integrator, opt);
         EXPECT_EQ(with.layers.size(), 11u);
         ASSERT_EQ(plain.image.pixels.size(), with.image.pixels.size());
         for (size_t i = 0; i < plain.image.pixels.size(); ++i)
@@ -194,7 +194,7 @@ TEST(Layers, VarianceIsZeroWhereTheImageIsConstantAndMatchesTheSpreadBetweenSeed
     })");
     ASSERT_TRUE(scene);
     const int spp = 4, runs = 16, w = 24;
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = spp;
     opt.max_depth = 4;
     opt.layers.variance = true;
@@ -202,7 +202,7 @@ TEST(Layers, VarianceIsZeroWhereTheImageIsConstantAndMatchesTheSpreadBetweenSeed
     std::vector<double> sum(size_t(w * w)), sum_sq(size_t(w * w)), predicted(size_t(w * w));
     for (int k = 0; k < runs; ++k) {
         opt.seed = stat::test_seed(77) + uint64_t(k);
-        const RenderResult r = render_with(*scene, "path", opt);
+        const RenderResult r = render_with(scene, "path", opt);
         const std::vector<float>& var = layer(r, "variance.G");
         const std::vector<float>& alpha = layer(r, "A");
         ASSERT_EQ(var.size(), size_t(w * w));

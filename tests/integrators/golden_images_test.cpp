@@ -46,11 +46,11 @@ TEST(GoldenImages, PathTracedBundledScenesKeepTheirBits) {
         Diagnostics diag;
         auto scene = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/" + g.scene + ".json", diag);
         ASSERT_TRUE(scene) << diag.to_string();
-        CameraDesc d = scene->camera.desc();
+        CameraDesc d = scene.scene->camera.desc();
         d.width = 40;
         d.height = 30;
-        scene->camera = Camera(d);
-        const RenderResult r = render(*scene, "path", 4, 7, 6);
+        scene.scene->camera = Camera(d);
+        const RenderResult r = render(scene, "path", 4, 7, 6);
         const uint64_t h = image_hash(r.image);
         EXPECT_EQ(h, g.hash) << g.scene << ": path-traced image changed; its hash is now 0x" << std::hex << h;
         double sum = 0;

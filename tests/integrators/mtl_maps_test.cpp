@@ -10,7 +10,7 @@
 #include "film/io/image_io.h"
 #include "integrators/integrator.h"
 #include "io/test_paths.h"
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 
 using namespace neumann;
 
@@ -32,8 +32,8 @@ const char* mirrored_floor_obj = "mtllib m.mtl\n"
 constexpr float rho = 0.5f, E = 2.0f;
 const Vec3f light_travel{-0.3f, -1, -0.6f};  // the direction light travels; l = -normalize(this)
 
-std::unique_ptr<Scene> floor_scene(const test::ScratchDir& dir, const std::string& floor_mtl,
-                                   const char* obj = floor_obj, const std::string& mesh_keys = "") {
+LoadedScene floor_scene(const test::ScratchDir& dir, const std::string& floor_mtl,
+                        const char* obj = floor_obj, const std::string& mesh_keys = "") {
     dir.write("m.mtl", "newmtl floor\nKd " + std::to_string(rho) + "\n" + floor_mtl);
     dir.write("floor.obj", obj);
     Diagnostics d;
@@ -48,11 +48,11 @@ std::unique_ptr<Scene> floor_scene(const test::ScratchDir& dir, const std::strin
     return scene;
 }
 
-Image render_path(const Scene& scene) {
-    RenderOptions opt;
+Image render_path(const LoadedScene& scene) {
+    RenderOptions opt = render_options(scene.settings);
     opt.spp = 4;
     opt.max_depth = 2;
-    return make_integrator("path")->render(scene, opt).image;
+    return make_integrator("path")->render(*scene.scene, opt).image;
 }
 
 float lambert_radiance(const Vec3f& n) {
@@ -77,8 +77,8 @@ void expect_uniform(const Image& img, float expected, const char* what) {
 TEST(MtlMaps, FlatNormalMapLeavesTheImageUnchanged) {
     test::ScratchDir dir("mtl_flat");
     write_constant(dir, "flat.pfm", Spectrum(0.5f, 0.5f, 1.0f));
-    const Image plain = render_path(*floor_scene(dir, ""));
-    const Image mapped = render_path(*floor_scene(dir, "norm flat.pfm\n"));
+    const Image plain = render_path(floor_scene(dir, ""));
+    const Image mapped = render_path(floor_scene(dir, "norm flat.pfm\n"));
     expect_uniform(plain, lambert_radiance({0, 1, 0}), "unmapped floor");
     ASSERT_EQ(plain.pixels.size(), mapped.pixels.size());
     for (size_t i = 0; i < plain.pixels.size(); ++i) EXPECT_EQ(plain.pixels[i], mapped.pixels[i]) << "pixel " << i;
@@ -88,13 +88,13 @@ TEST(MtlMaps, TiltedNormalMapScalesShadingByTheCosine) {
     test::ScratchDir dir("mtl_tilt");
     const Vec3f nt = normalize(Vec3f(0.5f, 0.3f, 1.0f));  // tangent space
     write_constant(dir, "tilt.pfm", Spectrum(0.5f * (nt.x + 1), 0.5f * (nt.y + 1), 0.5f * (nt.z + 1)));
-    const Image img = render_path(*floor_scene(dir, "norm tilt.pfm\n"));
+    const Image img = render_path(floor_scene(dir, "norm tilt.pfm\n"));
     const Vec3f n_world{nt.x, nt.z, -nt.y};  // a along +u = +x, b along +v = -z, c along +y
     expect_uniform(img, lambert_radiance(n_world), "normal-mapped floor");
     // Not what the untilted floor gives (the test has something to see).
     EXPECT_GT(std::abs(lambert_radiance(n_world) - lambert_radiance({0, 1, 0})), 0.02f);
     // Mirrored v: b now runs along +z.
-    const Image mirrored = render_path(*floor_scene(dir, "norm tilt.pfm\n", mirrored_floor_obj));
+    const Image mirrored = render_path(floor_scene(dir, "norm tilt.pfm\n", mirrored_floor_obj));
     const Vec3f n_mirrored{nt.x, nt.z, nt.y};
     expect_uniform(mirrored, lambert_radiance(n_mirrored), "normal-mapped floor with mirrored uvs");
     EXPECT_GT(std::abs(lambert_radiance(n_world) - lambert_radiance(n_mirrored)), 0.02f);
@@ -108,15 +108,15 @@ TEST(MtlMaps, BumpRampTiltsTheNormalAgainstTheSlope) {
     std::string err;
     ASSERT_TRUE(write_image(dir.file("ramp.pfm"), ramp, err)) << err;
     const float bm = 0.5f;
-    const Image img = render_path(*floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n"));
+    const Image img = render_path(floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n"));
     // Displacement bm * u with x = 2u - 1: slope k = bm / 2 along +x, normal (-k, 1, 0).
     const float k = bm / 2;
     expect_uniform(img, lambert_radiance({-k, 1, 0}), "bump-mapped floor");
     EXPECT_GT(std::abs(lambert_radiance({-k, 1, 0}) - lambert_radiance({k, 1, 0})), 0.02f);
     // The mesh's bump_scale multiplies -bm; 0 turns the bump map off.
-    const Image scaled = render_path(*floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n", floor_obj, R"(, "bump_scale": 0.5)"));
+    const Image scaled = render_path(floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n", floor_obj, R"(, "bump_scale": 0.5)"));
     expect_uniform(scaled, lambert_radiance({-k / 2, 1, 0}), "bump-mapped floor at half the scale");
-    const Image off = render_path(*floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n", floor_obj, R"(, "bump_scale": 0)"));
+    const Image off = render_path(floor_scene(dir, "map_Bump -bm 0.5 ramp.pfm\n", floor_obj, R"(, "bump_scale": 0)"));
     expect_uniform(off, lambert_radiance({0, 1, 0}), "bump map scaled to 0");
 }
 
@@ -142,10 +142,10 @@ TEST(MtlMaps, CutoutQuadShowsTheEmitterThroughItsHolesOnly) {
                   "vertices": [[-3, -3, -1], [3, -3, -1], [3, 3, -1], [-3, 3, -1]]}]
     })", "leaf.json", dir.str(), d);
     ASSERT_TRUE(scene) << d.to_string();
-    RenderOptions opt;
+    RenderOptions opt = render_options(scene.settings);
     opt.spp = 4;
     opt.max_depth = 1;  // emission and direct light: the leaf's lit back would add a bounce onto the emitter
-    const Image img = make_integrator("path")->render(*scene, opt).image;
+    const Image img = make_integrator("path")->render(*scene.scene, opt).image;
     int holes = 0, solid = 0;
     for (int y = 0; y < 16; ++y)
         for (int x = 0; x < 16; ++x) {

@@ -57,11 +57,11 @@ TEST(Params, EveryDeclaredDefaultIsInItsRange) {
     }
 }
 
-Image render_with(const Scene& scene, const std::string& name, const ParamSet& p) {
-    RenderOptions opt;
+Image render_with(const LoadedScene& scene, const std::string& name, const ParamSet& p) {
+    RenderOptions opt = test::options_for(scene);
     opt.spp = 2;
     opt.seed = 5;
-    return make_integrator(name, p)->render(scene, opt).image;
+    return make_integrator(name, p)->render(*scene.scene, opt).image;
 }
 
 TEST(Params, ValuesReachTheIntegrator) {
@@ -75,12 +75,12 @@ TEST(Params, ValuesReachTheIntegrator) {
     rr_on.set("rr_depth", 0);
     rr_off.set("rr_depth", 0);
     rr_off.set("russian_roulette", false);
-    EXPECT_NE(render_with(*scene, "path", rr_on).pixels, render_with(*scene, "path", rr_off).pixels);
-    EXPECT_EQ(render_with(*scene, "path", rr_on).pixels, render_with(*scene, "path", rr_on).pixels);
+    EXPECT_NE(render_with(scene, "path", rr_on).pixels, render_with(scene, "path", rr_off).pixels);
+    EXPECT_EQ(render_with(scene, "path", rr_on).pixels, render_with(scene, "path", rr_on).pixels);
 
     ParamSet near(AoIntegrator::params());
     near.set("ao_distance", 0.01f);
-    EXPECT_NE(render_with(*scene, "ao", near).pixels, render_with(*scene, "ao", ParamSet(AoIntegrator::params())).pixels);
+    EXPECT_NE(render_with(scene, "ao", near).pixels, render_with(scene, "ao", ParamSet(AoIntegrator::params())).pixels);
 }
 
 }  // namespace

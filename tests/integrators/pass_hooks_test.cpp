@@ -49,10 +49,10 @@ TEST(PassHooks, BracketEveryPassAndCoverTheSamplesInOrder) {
       "shapes": [{"type": "sphere", "radius": 1, "emission": 1}]})");
     ASSERT_TRUE(scene);
     RecordingIntegrator integ;
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = 37;
     opt.max_pass_spp = 8;  // several passes
-    RenderResult r = integ.render(*scene, opt);
+    RenderResult r = integ.render(*scene.scene, opt);
     EXPECT_EQ(r.spp, 37);
     EXPECT_FALSE(integ.sample_outside_pass);
     ASSERT_EQ(integ.begun.size(), integ.ended.size());
@@ -76,11 +76,11 @@ TEST(PassHooks, AnInterruptedPassBeginsButDoesNotEnd) {
     RecordingIntegrator integ;
     std::atomic<bool> cancel{false};
     integ.press_ctrl_c_in_pass_2 = &cancel;
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = 64;
     opt.max_pass_spp = 2;
     opt.cancel = &cancel;
-    RenderResult r = integ.render(*scene, opt);
+    RenderResult r = integ.render(*scene.scene, opt);
     EXPECT_TRUE(r.cancelled);
     ASSERT_EQ(integ.begun.size(), 2u);
     ASSERT_EQ(integ.ended.size(), 1u);

@@ -10,26 +10,31 @@
 
 #include "core/parallel.h"
 #include "integrators/integrator.h"
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 #include "stat/seed.h"
 
 namespace neumann::test {
 
-inline std::unique_ptr<Scene> scene_from_json(const std::string& text) {
+/// A scene and its settings; tests render through options_for() so that a scene's "sampler" and
+/// "film" blocks reach the integrator as they do in the app.
+inline LoadedScene scene_from_json(const std::string& text) {
     Diagnostics diag;
-    auto scene = load_scene_from_string(text, "test.json", NEU_SOURCE_DIR, diag);
-    EXPECT_TRUE(scene != nullptr) << diag.to_string();
-    return scene;
+    LoadedScene loaded = load_scene_from_string(text, "test.json", NEU_SOURCE_DIR, diag);
+    EXPECT_TRUE(loaded) << diag.to_string();
+    return loaded;
 }
 
-inline RenderResult render(const Scene& scene, const std::string& integrator, int spp, uint64_t seed, int max_depth) {
+/// The render options of the scene's settings (spp, seed, depth, sampler, filter).
+inline RenderOptions options_for(const LoadedScene& loaded) { return render_options(loaded.settings); }
+
+inline RenderResult render(const LoadedScene& scene, const std::string& integrator, int spp, uint64_t seed, int max_depth) {
     auto integ = make_integrator(integrator);
     EXPECT_TRUE(integ != nullptr) << integrator;
-    RenderOptions opt;
+    RenderOptions opt = options_for(scene);
     opt.spp = spp;
     opt.seed = seed;
     opt.max_depth = max_depth;
-    return integ->render(scene, opt);
+    return integ->render(*scene.scene, opt);
 }
 
 struct Estimate {
@@ -40,7 +45,7 @@ struct Estimate {
 
 /// Mean of channel c over the pixels where mask(x, y) holds, in K runs with seeds 1..K;
 /// the standard error comes from the between-run variance (valid for any estimator).
-inline Estimate region_estimate(const Scene& scene, const std::string& integrator, int spp, int max_depth, int runs,
+inline Estimate region_estimate(const LoadedScene& scene, const std::string& integrator, int spp, int max_depth, int runs,
                                 const std::function<bool(int, int)>& mask, int channel = -1,
                                 uint64_t seed_base = 1000) {
     std::vector<double> means;

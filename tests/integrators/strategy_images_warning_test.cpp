@@ -25,7 +25,7 @@ TEST(StrategyImages, UnwritableFolderIsAReturnedWarningNotAPrintedOne) {
     // A folder inside a regular file can be neither created nor written to.
     const fs::path blocker = fs::temp_directory_path() / ("neumann_strategies_" + std::to_string(::getpid()));
     { std::ofstream(blocker) << "not a folder"; }
-    RenderOptions opt;
+    RenderOptions opt = test::options_for(scene);
     opt.spp = 1;
     opt.max_depth = 2;
     ParamSet params(BdptIntegrator::params());
@@ -33,7 +33,7 @@ TEST(StrategyImages, UnwritableFolderIsAReturnedWarningNotAPrintedOne) {
     auto bdpt = make_integrator("bdpt", params);
     testing::internal::CaptureStderr();
     testing::internal::CaptureStdout();
-    RenderResult r = bdpt->render(*scene, opt);
+    RenderResult r = bdpt->render(*scene.scene, opt);
     const std::string printed = testing::internal::GetCapturedStdout() + testing::internal::GetCapturedStderr();
     fs::remove(blocker);
     EXPECT_EQ(printed, "");
@@ -42,8 +42,8 @@ TEST(StrategyImages, UnwritableFolderIsAReturnedWarningNotAPrintedOne) {
     EXPECT_EQ(r.spp, 1);
 
     // Written normally, there is nothing to warn about.
-    RenderOptions plain;
+    RenderOptions plain = test::options_for(scene);
     plain.spp = 1;
-    RenderResult clean = make_integrator("bdpt")->render(*scene, plain);
+    RenderResult clean = make_integrator("bdpt")->render(*scene.scene, plain);
     EXPECT_TRUE(clean.warnings.empty());
 }

@@ -39,26 +39,26 @@ TEST(Subpath, ConnectionOfFacingDiffusePlanesIsTheClosedForm) {
     auto scene = scene_from_json(facing_planes(false));
     ASSERT_TRUE(scene);
     // A light vertex on the floor (reached going down) and a camera vertex on the ceiling.
-    PathVertex qs = vertex_below(*scene, {0.3f, 0.9f, 0.4f}, {0, -1, 0}, Spectrum(2.0f));
-    PathVertex pt = vertex_below(*scene, {0.7f, 0.1f, 0.6f}, {0, 1, 0}, Spectrum(3.0f));
+    PathVertex qs = vertex_below(*scene.scene, {0.3f, 0.9f, 0.4f}, {0, -1, 0}, Spectrum(2.0f));
+    PathVertex pt = vertex_below(*scene.scene, {0.7f, 0.1f, 0.6f}, {0, 1, 0}, Spectrum(3.0f));
     uint64_t rays = 0;
-    Spectrum L = connect_vertices(*scene, qs, pt, rays);
+    Spectrum L = connect_vertices(*scene.scene, qs, pt, rays);
     EXPECT_EQ(rays, 1u) << "one shadow ray";
     const double d2 = 0.4 * 0.4 + 1.0 + 0.2 * 0.2, cos_q = 1 / std::sqrt(d2), cos_p = cos_q;
     const double expected = 2 * (0.5 / pi) * cos_q * cos_p / d2 * (0.8 / pi) * 3;
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(L[c], expected, 1e-5 * expected) << "channel " << c;
     // Symmetric in the geometry: swapping the roles gives the same value for these BSDFs.
-    Spectrum L_swapped = connect_vertices(*scene, pt, qs, rays);
+    Spectrum L_swapped = connect_vertices(*scene.scene, pt, qs, rays);
     EXPECT_NEAR(L_swapped[0], expected, 1e-5 * expected);
 }
 
 TEST(Subpath, BlockedConnectionIsZero) {
     auto scene = scene_from_json(facing_planes(true));
     ASSERT_TRUE(scene);
-    PathVertex qs = vertex_below(*scene, {0.3f, 0.4f, 0.4f}, {0, -1, 0}, Spectrum(1.0f));
-    PathVertex pt = vertex_below(*scene, {0.7f, 0.6f, 0.6f}, {0, 1, 0}, Spectrum(1.0f));
+    PathVertex qs = vertex_below(*scene.scene, {0.3f, 0.4f, 0.4f}, {0, -1, 0}, Spectrum(1.0f));
+    PathVertex pt = vertex_below(*scene.scene, {0.7f, 0.6f, 0.6f}, {0, 1, 0}, Spectrum(1.0f));
     uint64_t rays = 0;
-    EXPECT_TRUE(connect_vertices(*scene, qs, pt, rays).is_black());
+    EXPECT_TRUE(connect_vertices(*scene.scene, qs, pt, rays).is_black());
     EXPECT_EQ(rays, 1u);
 }
 
@@ -87,18 +87,18 @@ TEST(Subpath, PssLightSubpathReplaysExactlyAndChangesWhenMutated) {
         PssSampler pss(seed);
         std::vector<PathVertex> a(8), b(8), c(8);
         uint64_t rays = 0;
-        const int na = generate_light_subpath(*scene, pss, 8, a.data(), rays);
+        const int na = generate_light_subpath(*scene.scene, pss, 8, a.data(), rays);
         if (na < 3) continue;
         const size_t used = pss.size();
         pss.start();
-        const int nb = generate_light_subpath(*scene, pss, 8, b.data(), rays);
+        const int nb = generate_light_subpath(*scene.scene, pss, 8, b.data(), rays);
         ASSERT_EQ(na, nb);
         EXPECT_EQ(pss.size(), used) << "a replay draws no new numbers";
         EXPECT_TRUE(same_vertices(a, b, na)) << "seed " << seed;
         // Number 3 is the first of the emitted direction (after the light choice and the point).
         pss.set(3, pss.value(3) < 0.5f ? pss.value(3) + 0.4f : pss.value(3) - 0.4f);
         pss.start();
-        const int nc = generate_light_subpath(*scene, pss, 8, c.data(), rays);
+        const int nc = generate_light_subpath(*scene.scene, pss, 8, c.data(), rays);
         EXPECT_TRUE(a[0].p == c[0].p) << "the light point does not depend on the direction";
         EXPECT_FALSE(same_vertices(a, c, std::min(na, nc))) << "seed " << seed << ": the mutation changed nothing";
         ++checked;
@@ -115,16 +115,16 @@ TEST(Subpath, BdptSampleFromPssStreamsReplaysExactly) {
         std::vector<PathVertex> cam(7), lig(6);
         uint64_t rays = 0;
         const Vec2f film = streams.camera.get_2d();
-        Ray ray = scene->camera.generate_ray({film.x * 24, film.y * 24}, streams.camera.get_2d());
-        const int nc = generate_camera_subpath(*scene, ray, streams.camera, 7, cam.data(), rays);
-        const int nl = generate_light_subpath(*scene, streams.light, 6, lig.data(), rays);
+        Ray ray = scene.scene->camera.generate_ray({film.x * 24, film.y * 24}, streams.camera.get_2d());
+        const int nc = generate_camera_subpath(*scene.scene, ray, streams.camera, 7, cam.data(), rays);
+        const int nl = generate_light_subpath(*scene.scene, streams.light, 6, lig.data(), rays);
         std::vector<float> out;
         for (int t = 1; t <= nc; ++t)
             for (int s = 0; s <= nl; ++s) {
                 if ((s == 1 && t == 1) || s + t < 2) continue;
                 Vec2f raster;
                 float w = 0;
-                Spectrum L = connect_bdpt(*scene, std::span<const PathVertex>(lig.data(), size_t(nl)),
+                Spectrum L = connect_bdpt(*scene.scene, std::span<const PathVertex>(lig.data(), size_t(nl)),
                                           std::span<const PathVertex>(cam.data(), size_t(nc)), s, t, streams.connection,
                                           raster, w, rays);
                 out.push_back(L[0] * w);

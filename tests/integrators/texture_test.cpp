@@ -5,7 +5,7 @@
 
 #include "film/io/image_io.h"
 #include "integrators/integrator.h"
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 
 using namespace neumann;
 
@@ -27,9 +27,9 @@ TEST(Texture, AlbedoComesFromTheImageWithUvOriginBottomLeft) {
       "shapes": [{"type": "quad", "material": "t", "vertices": [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]}]
     })", "tex.json", dir.string(), diag);
     ASSERT_TRUE(scene) << diag.to_string();
-    RenderOptions opt;
+    RenderOptions opt = render_options(scene.settings);
     opt.spp = 4;
-    RenderResult r = make_integrator("albedo")->render(*scene, opt);
+    RenderResult r = make_integrator("albedo")->render(*scene.scene, opt);
     auto px = [&](int x, int y) { return r.image.at(x, y); };
     EXPECT_NEAR(px(1, 1).r, 1, 1e-3); EXPECT_NEAR(px(1, 1).g, 0, 1e-3);  // top-left of the image: red
     EXPECT_NEAR(px(6, 1).g, 1, 1e-3); EXPECT_NEAR(px(6, 1).r, 0, 1e-3);  // top-right: green

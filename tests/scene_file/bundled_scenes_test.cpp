@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 #include "shared_data.h"
 
 using namespace neumann;
@@ -22,7 +22,7 @@ std::unique_ptr<Scene> load_bundled(const std::string& name) {
     EXPECT_TRUE(s) << diag.to_string();
     // Not even a warning (no lights, reflectance above 1, ...): a bundled scene is an example.
     EXPECT_EQ(diag.to_string(), "") << name;
-    return s;
+    return std::move(s.scene);
 }
 
 // The bundled scenes name their meshes relative to scenes/, so NEU_SCENES_DIR cannot move them.
@@ -80,7 +80,7 @@ TEST(BundledScenes, SharedMeshScenesLoad) {
     opt.build_accel = false;
     auto dragon = load_scene(std::string(NEU_SOURCE_DIR) + "/scenes/dragon.json", diag, opt);
     ASSERT_TRUE(dragon) << diag.to_string();
-    EXPECT_EQ(dragon->triangle_count(), 871414u + 2);
+    EXPECT_EQ(dragon.scene->triangle_count(), 871414u + 2);
 }
 
 TEST(BundledScenes, NoBundledSceneWarns) {

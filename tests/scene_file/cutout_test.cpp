@@ -6,7 +6,7 @@
 #include "film/io/image_io.h"
 #include "io/test_paths.h"
 #include "io/tga_rgba.h"
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 
 using namespace neumann;
 
@@ -33,7 +33,7 @@ std::unique_ptr<Scene> load_mesh_scene(const test::ScratchDir& dir, const std::s
                                         "s.json", dir.str(), d);
     EXPECT_TRUE(scene) << d.to_string();
     EXPECT_FALSE(d.has_errors()) << d.to_string();
-    return scene;
+    return std::move(scene.scene);
 }
 
 Ray ray_down(float x, float y, float z_from, float tmax = infinity) {

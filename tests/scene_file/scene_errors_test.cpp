@@ -7,7 +7,7 @@
 #include <limits>
 #include <unistd.h>
 
-#include "scene/scene_loader.h"
+#include "scene_file/scene_file.h"
 
 using namespace neumann;
 
@@ -21,7 +21,7 @@ std::string errors_of(const std::string& text, const std::string& base_dir = "")
     SceneLoadOptions opt;
     opt.build_accel = false;
     auto scene = load_scene_from_string(text, "s.json", base_dir, diag, opt);
-    EXPECT_EQ(scene, nullptr) << "should not load:\n" << text;
+    EXPECT_EQ(scene.scene, nullptr) << "should not load:\n" << text;
     EXPECT_TRUE(diag.has_errors());
     return diag.to_string();
 }
@@ -34,7 +34,7 @@ std::string warnings_of(const std::string& text) {
     SceneLoadOptions opt;
     opt.build_accel = false;
     auto scene = load_scene_from_string(text, "s.json", "", diag, opt);
-    EXPECT_NE(scene, nullptr) << "should load:\n" << text << "\n" << diag.to_string();
+    EXPECT_NE(scene.scene, nullptr) << "should load:\n" << text << "\n" << diag.to_string();
     return diag.to_string();
 }
 
@@ -148,7 +148,7 @@ TEST(SceneLoading, TheLargestFloatsAreAccepted) {
     auto s = load_scene_from_string(with_camera(R"("lights": [{"type": "point", "position": [-3.4028235e38, 0, 3.4028235e38], "intensity": 1}])"),
                                     "s.json", "", diag, opt);
     ASSERT_TRUE(s) << diag.to_string();
-    const auto& p = std::get<PointLight>(s->lights.at(0)).position;
+    const auto& p = std::get<PointLight>(s.scene->lights.at(0)).position;
     EXPECT_EQ(p.x, -std::numeric_limits<float>::max());
     EXPECT_EQ(p.z, std::numeric_limits<float>::max());
     EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "point", "position": [0, 0, 3.4028236e38], "intensity": 1}])")),
@@ -195,7 +195,7 @@ TEST(SceneErrors, SeveralMistakesAreAllReported) {
     opt.build_accel = false;
     auto s = load_scene_from_string(with_camera(R"("sampler": {"spp": 0, "type": "halton"}, "film": {"tonemap": "aces2"})"),
                                     "s.json", "", diag, opt);
-    EXPECT_EQ(s, nullptr);
+    EXPECT_EQ(s.scene, nullptr);
     EXPECT_EQ(diag.error_count(), 3) << diag.to_string();
 }
 
@@ -231,10 +231,18 @@ TEST(SceneLoading, TheIssueExampleLoads) {
       ]
     })", "example.json", "", diag, opt);
     ASSERT_TRUE(s) << diag.to_string();
-    EXPECT_EQ(s->lights.size(), 2u + 4u);  // the emitting quad's two triangles and four lights
-    EXPECT_EQ(s->spheres.size(), 1u);
-    EXPECT_EQ(s->materials.size(), 8u);  // the default plus seven
-    EXPECT_EQ(s->camera.width(), 64);
+    EXPECT_EQ(s.scene->lights.size(), 2u + 4u);  // the emitting quad's two triangles and four lights
+    EXPECT_EQ(s.scene->spheres.size(), 1u);
+    EXPECT_EQ(s.scene->materials.size(), 8u);  // the default plus seven
+    EXPECT_EQ(s.scene->camera.width(), 64);
+    // The settings come beside the scene, as written.
+    EXPECT_EQ(s.settings.integrator, "path");
+    EXPECT_EQ(s.settings.max_depth, 8);
+    EXPECT_EQ(s.settings.spp, 64);
+    EXPECT_EQ(s.settings.seed, 1u);
+    EXPECT_EQ(s.settings.sampler, SamplerKind::Sobol);
+    EXPECT_EQ(s.settings.filter, FilterKind::Box);
+    EXPECT_EQ(s.settings.tonemap, ToneMap::Filmic);
 }
 
 TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
@@ -246,7 +254,7 @@ TEST(SceneErrors, SceneLargerThanTheTriangleLimit) {
     SceneLoadOptions opt;
     opt.build_accel = false;
     opt.max_triangles = 10000;
-    EXPECT_EQ(load_scene_from_string(with_camera(shapes + "]"), "s.json", "", diag, opt), nullptr);
+    EXPECT_EQ(load_scene_from_string(with_camera(shapes + "]"), "s.json", "", diag, opt).scene, nullptr);
     EXPECT_EQ(diag.to_string(),
               "s.json:3:52: error: the scene has 12096 triangles after this shape, more than the limit of 10000 (at shapes[2])\n");
 }

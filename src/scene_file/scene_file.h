@@ -1,0 +1,36 @@
+// The native JSON scene format (docs/SCENE_FORMAT.md): parse, validate with file:line:col and
+// JSON-path diagnostics, load referenced meshes and images, and assemble a Scene and the render
+// settings the file asks for.
+#pragma once
+#include <memory>
+#include <string>
+#include <string_view>
+#include "core/diagnostics.h"
+#include "scene/scene.h"
+#include "scene_file/render_settings.h"
+
+namespace neumann {
+
+struct SceneLoadOptions {
+    AccelKind accel = AccelKind::Bvh;
+    bool build_accel = true;  // false: parse and validate only
+    // More triangles than this (after any shape) is an error; vertex indices are 32-bit, so the
+    // limit is never above 2^32 / 3.
+    size_t max_triangles = size_t(1) << 30;
+};
+
+/// What a scene file holds: the scene to render and how to render it.
+struct LoadedScene {
+    std::unique_ptr<Scene> scene;  // nullptr when the file has errors
+    RenderSettings settings;
+    explicit operator bool() const { return scene != nullptr; }
+};
+
+/// Loads a scene file; relative paths resolve against its folder. No scene when diag has errors.
+LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options = {});
+
+/// Same from text in memory; base_dir resolves relative paths, name labels the messages.
+LoadedScene load_scene_from_string(std::string_view text, const std::string& name, const std::string& base_dir,
+                                   Diagnostics& diag, const SceneLoadOptions& options = {});
+
+}  // namespace neumann
