@@ -1,6 +1,7 @@
 # One library per layer (docs/ARCHITECTURE.md); dependencies point down the layers.
-#   neu_core (core, math, geometry) <- neu_accel, neu_materials, neu_samplers, neu_io, neu_lights
-#   neu_film <- neu_scene (scene, camera) <- neu_integrators <- the neumann app
+#   neu_core (core, math, geometry) <- neu_accel, neu_materials, neu_samplers, neu_io, neu_lights,
+#   neu_range_search; neu_film <- neu_scene (scene, camera) <- neu_integrators (also on
+#   neu_range_search) <- the neumann app
 function(neu_layer name)
   cmake_parse_arguments(L "" "" "DIRS;DEPS;PRIVATE_DEPS" ${ARGN})
   set(srcs)
@@ -41,9 +42,10 @@ endif()
 neu_layer(neu_materials DIRS materials DEPS neu_core)
 neu_layer(neu_samplers DIRS samplers DEPS neu_core)
 neu_layer(neu_lights DIRS lights DEPS neu_core)
+neu_layer(neu_range_search DIRS range_search DEPS neu_core)
 neu_layer(neu_film DIRS film DEPS neu_core neu_io)
 neu_layer(neu_scene DIRS scene DEPS neu_accel neu_io neu_materials neu_lights neu_samplers neu_film)
-neu_layer(neu_integrators DIRS integrators DEPS neu_scene)
+neu_layer(neu_integrators DIRS integrators DEPS neu_scene neu_range_search)
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.
 file(GLOB NEU_AVX2_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_avx2.cpp)

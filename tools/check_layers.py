@@ -22,10 +22,11 @@ LAYERS = {
     "neu_materials": (["materials"], ["neu_core"]),
     "neu_samplers": (["samplers"], ["neu_core"]),
     "neu_lights": (["lights"], ["neu_core"]),
+    "neu_range_search": (["range_search"], ["neu_core"]),
     "neu_film": (["film"], ["neu_core", "neu_io"]),
     "neu_scene": (["scene"], ["neu_accel", "neu_io", "neu_materials", "neu_lights", "neu_samplers",
                               "neu_film"]),
-    "neu_integrators": (["integrators"], ["neu_scene"]),
+    "neu_integrators": (["integrators"], ["neu_scene", "neu_range_search"]),
     "app": (["app"], ["neu_integrators"]),
 }
 
