@@ -5,6 +5,7 @@ an error-vs-time plot (SVG) to docs/bdpt/. Standard library only.
 
 Usage: bench/transport_caustic.py [--build build] [--threads 2] [--resolution 96x96]
          [--times 2,4,8] [--ref-integrator bdpt] [--ref-time 150] [--max-depth 8]
+         [--scene scenes/caustic.json] [--integrators path,light,bdpt] [--name caustic] [--out docs/bdpt]
 The reference is rendered with --ref-integrator for --ref-time seconds and a different seed;
 its own relative MSE is estimated from its two halves (two renders of ref-time/2 each)."""
 import argparse, array, json, math, os, struct, subprocess, sys, tempfile, zlib
@@ -112,6 +113,8 @@ def main():
     ap.add_argument("--ref-time", type=float, default=150)
     ap.add_argument("--max-depth", type=int, default=8)
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "bdpt"))
+    ap.add_argument("--integrators", default="path,light,bdpt", help="compared at equal time")
+    ap.add_argument("--name", default="caustic", help="prefix of the images and the plot written to --out")
     a = ap.parse_args()
     exe = os.path.join(a.build, "neumann")
     times = [float(t) for t in a.times.split(",")]
@@ -127,7 +130,7 @@ def main():
               f"{w}x{h}, its own relative MSE ~ {ref_err:.2e}")
         series = {}
         print(f"{'integrator':<10} {'time s':>7} {'spp':>6} {'relMSE':>10}")
-        for integ in ("path", "light", "bdpt"):
+        for integ in a.integrators.split(","):
             pts = []
             for t in times:
                 (_, _, img), st = render(exe, a.scene, integ, t, 7, a, os.path.join(d, f"{integ}_{t}.pfm"))
@@ -135,13 +138,15 @@ def main():
                 pts.append((st["seconds"], e))
                 print(f"{integ:<10} {st['seconds']:>7.2f} {st['spp']:>6} {e:>10.3e}")
                 if t == times[-1]:
-                    write_png(os.path.join(a.out, f"caustic_{integ}.png"), w, h, img)
+                    write_png(os.path.join(a.out, f"{a.name}_{integ}.png"), w, h, img)
             series[integ] = pts
-        write_png(os.path.join(a.out, "caustic_reference.png"), w, h, ref)
-    write_svg(os.path.join(a.out, "caustic_error.svg"), series,
-              f"caustic.json {a.resolution}: relative MSE vs time ({a.threads} threads)")
-    ratio = series["path"][-1][1] / series["bdpt"][-1][1]
-    print(f"at {times[-1]:g} s: path relMSE / bdpt relMSE = {ratio:.1f}")
+        write_png(os.path.join(a.out, f"{a.name}_reference.png"), w, h, ref)
+    write_svg(os.path.join(a.out, f"{a.name}_error.svg"), series,
+              f"{os.path.basename(a.scene)} {a.resolution}: relative MSE vs time ({a.threads} threads)")
+    last = {k: v[-1][1] for k, v in series.items()}
+    best = min(last, key=last.get)
+    for k in sorted(last):
+        print(f"at {times[-1]:g} s: {k} relMSE / {best} relMSE = {last[k] / last[best]:.1f}")
 
 
 if __name__ == "__main__":

@@ -19,8 +19,9 @@ void ProgressBar::update(const RenderProgress& p) {
     if (mode_ == Mode::Lines) {
         if (p.elapsed_s - last_line_s_ < line_interval_s_) return;
         last_line_s_ = p.elapsed_s;
-        std::fprintf(stderr, "neumann: %5.1f%%  %d spp  %.2f Msamples/s  elapsed %s  ETA %s\n", p.fraction * 100, p.spp_done,
-                     p.samples_per_second * 1e-6, format_duration(p.elapsed_s).c_str(), format_duration(p.eta_s).c_str());
+        std::fprintf(stderr, "neumann: %5.1f%%  %d spp  %.2f Msamples/s  elapsed %s  ETA %s%s%s\n", p.fraction * 100, p.spp_done,
+                     p.samples_per_second * 1e-6, format_duration(p.elapsed_s).c_str(), format_duration(p.eta_s).c_str(),
+                     p.status.empty() ? "" : "  ", p.status.c_str());
         std::fflush(stderr);
         return;
     }
@@ -28,9 +29,9 @@ void ProgressBar::update(const RenderProgress& p) {
     int filled = int(p.fraction * width + 0.5);
     std::string bar(size_t(filled), '#');
     bar.resize(width, '.');
-    std::fprintf(stderr, "\r[%s] %5.1f%%  %d spp  %.2f Msamples/s  elapsed %s  ETA %s   ", bar.c_str(), p.fraction * 100,
+    std::fprintf(stderr, "\r[%s] %5.1f%%  %d spp  %.2f Msamples/s  elapsed %s  ETA %s%s%s   ", bar.c_str(), p.fraction * 100,
                  p.spp_done, p.samples_per_second * 1e-6, format_duration(p.elapsed_s).c_str(),
-                 format_duration(p.eta_s).c_str());
+                 format_duration(p.eta_s).c_str(), p.status.empty() ? "" : "  ", p.status.c_str());
     std::fflush(stderr);
     drawn_ = true;
 }

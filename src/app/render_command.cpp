@@ -98,6 +98,13 @@ bool write_text_atomically(const std::string& path, const std::string& text, std
     return true;
 }
 
+/// The integrator's own counters as further members of the --stats object (",\n  \"name\": value" each).
+std::string extra_stats_json(const std::vector<std::pair<std::string, double>>& stats) {
+    std::string out;
+    for (const auto& [name, value] : stats) out += fmt::format(",\n  \"{}\": {}", json::escape(name), value);
+    return out;
+}
+
 /// The parameters of the integrator that will run. A scene's integrator block is always checked
 /// against the declaration of its own "type" (a typo is an error whatever the command line says);
 /// its values are used only when that type runs, and ignored with a warning when --integrator
@@ -294,11 +301,11 @@ int run_render(const RenderArgs& args) {
             "  \"rays\": {},\n  \"samples\": {},\n  \"samples_per_second\": {:.3f},\n  \"rays_per_second\": {:.3f},\n"
             "  \"invalid_samples\": {},\n  \"resolution\": [{}, {}],\n  \"accel\": \"{}\",\n  \"accel_build_ms\": {:.3f},\n"
             "  \"crop\": [{}, {}, {}, {}],\n  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n"
-            "  \"output\": \"{}\"\n}}\n",
+            "  \"output\": \"{}\"{}\n}}\n",
             integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
             result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
             scene->accel_build_ms, window.x0, window.y0, window.x1, window.y1, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
-            json::escape(output));
+            json::escape(output), extra_stats_json(result.extra_stats));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {

@@ -19,6 +19,7 @@ struct RenderProgress {
     double eta_s = 0;
     double samples_per_second = 0;
     int spp_done = 0;
+    std::string status;           // the integrator's own words (SPPM: "radius 0.012"), or empty
 };
 
 /// A window [x0, x1) x [y0, y1) of the image in pixels; an empty one means the whole image.
@@ -83,6 +84,8 @@ struct RenderResult {
     uint64_t invalid_samples = 0; // NaN, infinite or negative estimates rejected before the film
     bool cancelled = false;       // stopped by options.cancel (the image holds the finished passes)
     std::vector<std::string> warnings;  // for the user, one line each: the library prints nothing
+    /// Counters of the integrator's own (photons traced and stored, ...), for --stats.
+    std::vector<std::pair<std::string, double>> extra_stats;
 };
 
 class Integrator {

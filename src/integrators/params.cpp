@@ -84,7 +84,16 @@ ParamDecl string_param(std::string name, std::string def, std::string doc, std::
 std::string format_param_value(const ParamValue& v) {
     if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
     if (const int* i = std::get_if<int>(&v)) return std::to_string(*i);
-    if (const float* f = std::get_if<float>(&v)) return fmt_num(double(*f));
+    if (const float* f = std::get_if<float>(&v)) {
+        // The shortest text that reads back as the same float (2/3 needs nine digits), so that a
+        // default copied from `info --integrators` is the default.
+        char buf[40];
+        for (int digits = 6; digits <= 9; ++digits) {
+            std::snprintf(buf, sizeof buf, "%.*g", digits, double(*f));
+            if (std::strtof(buf, nullptr) == *f) break;
+        }
+        return buf;
+    }
     return "\"" + std::get<std::string>(v) + "\"";
 }
 
@@ -92,8 +101,10 @@ std::string describe_range(const ParamDecl& d) {
     if (d.type == ParamType::Bool) return "true or false";
     if (d.type == ParamType::String) return d.choices.empty() ? "" : "one of " + list(d.choices);
     const bool no_hi = d.hi >= 1e300 || std::isinf(d.hi);
-    if (no_hi) return ">= " + fmt_num(d.lo);
-    return "in [" + fmt_num(d.lo) + ", " + fmt_num(d.hi) + "]";
+    // Integers as integers: 1e+09 reads as a float.
+    auto num = [&](double x) { return d.type == ParamType::Int ? std::to_string(int64_t(x)) : fmt_num(x); };
+    if (no_hi) return ">= " + num(d.lo);
+    return "in [" + num(d.lo) + ", " + num(d.hi) + "]";
 }
 
 ParamSet::ParamSet(const ParamSpec& spec) {

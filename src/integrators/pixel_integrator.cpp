@@ -74,6 +74,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     // Progress, also from inside long passes (a tile that finishes reports when a second has passed).
     std::mutex progress_mutex;
     double last_report_s = -1;
+    std::string status;  // pass_status() after the last finished pass
     auto report = [&](double spp_progress) {
         if (!options.progress) return;
         RenderProgress p;
@@ -84,13 +85,14 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         double f_time = timed ? p.elapsed_s / options.time_budget_s : 0;
         p.fraction = std::min(1.0, std::max(f_spp, f_time));
         p.eta_s = p.fraction > 0 ? p.elapsed_s * (1 - p.fraction) / p.fraction : 0;
+        p.status = status;
         last_report_s = p.elapsed_s;
         options.progress(p);
     };
 
     while (spp_done < spp_target) {
         if (cancelled()) { result.cancelled = true; break; }
-        int n = std::min({pass_spp, spp_target - spp_done, std::max(1, options.max_pass_spp)});
+        int n = std::min({pass_spp, spp_target - spp_done, std::max(1, std::min(options.max_pass_spp, max_pass_samples()))});
         if (timed && spp_done > 0) {
             // Finish whole passes only: start this one when it is predicted to end inside the budget.
             double per_sample = last_pass_s / double(std::max(1, pass_spp));
@@ -203,6 +205,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                         if (!rec.empty()) rec.apply_sample(s, films.data(), films.size());
         }
         end_pass(scene, options, pass);
+        status = pass_status();
         ++pass_index;
         last_pass_s = std::chrono::duration<double>(clock::now() - pass_start).count();
         last_pass_s = std::max(last_pass_s, 1e-6);

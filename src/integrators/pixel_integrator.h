@@ -57,6 +57,13 @@ class PixelIntegrator : public Integrator {
     /// does nothing.
     virtual void end_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const;
 
+    /// The most samples per pixel one pass may take. Iteration-based integrators (the photon
+    /// family, VCM) return 1: a pass is then one iteration, with its own begin_pass and end_pass.
+    virtual int max_pass_samples() const { return 4096; }
+
+    /// A few words for the progress line after each pass (SPPM: the current radius); empty: none.
+    virtual std::string pass_status() const { return {}; }
+
     /// Extra films that splats may target (SplatRecorder::add's target i + 1 is films[i]); they are
     /// filled in the same fixed order as the image. Asked once per render.
     virtual std::vector<Film*> extra_splat_films() const { return {}; }

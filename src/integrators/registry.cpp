@@ -7,6 +7,8 @@
 #include "integrators/debug_views.h"
 #include "integrators/light_tracer.h"
 #include "integrators/path.h"
+#include "integrators/photon/photon_mapping.h"
+#include "integrators/photon/sppm.h"
 
 namespace neumann {
 
@@ -17,6 +19,8 @@ std::unique_ptr<Integrator> make(const ParamSet& p) { return std::make_unique<T>
 template <class T>
 std::unique_ptr<Integrator> make_plain(const ParamSet&) { return std::make_unique<T>(); }
 ParamSpec no_params() { return {}; }
+std::unique_ptr<Integrator> make_ppm(const ParamSet& p) { return std::make_unique<SppmIntegrator>(p, true); }
+std::unique_ptr<Integrator> make_sppm(const ParamSet& p) { return std::make_unique<SppmIntegrator>(p, false); }
 
 }  // namespace
 
@@ -27,6 +31,11 @@ const std::vector<IntegratorEntry>& integrator_table() {
         {"light", "light tracing: light paths joined to the camera", make_plain<LightTracerIntegrator>, no_params, true},
         {"bdpt", "bidirectional path tracing with MIS over all (s, t) strategies", make<BdptIntegrator>,
          BdptIntegrator::params, true},
+        {"photon", "photon mapping: global and caustic maps, final gathering (biased; --spp: camera samples)",
+         make<PhotonMappingIntegrator>, PhotonMappingIntegrator::params, true},
+        {"ppm", "progressive photon mapping: one hit point per pixel, shrinking radii (--spp: iterations)", make_ppm,
+         SppmIntegrator::params, true},
+        {"sppm", "stochastic progressive photon mapping (--spp: iterations)", make_sppm, SppmIntegrator::params, true},
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},

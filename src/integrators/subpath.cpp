@@ -111,38 +111,49 @@ int generate_camera_subpath(const Scene& scene, const Ray& ray, Stream& sampler,
 }
 
 template <SampleStream Stream>
-int generate_light_subpath(const Scene& scene, Stream& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
-                           const SubpathTestHooks* hooks) {
-    if (max_vertices <= 0 || scene.light_sampler.size() == 0) return 0;
+std::optional<LightPathStart> start_light_path(const Scene& scene, Stream& sampler) {
+    if (scene.light_sampler.size() == 0) return std::nullopt;
     float u_light = sampler.get_1d();
     Vec2f u_pos = sampler.get_2d(), u_dir = sampler.get_2d();
-    float pick = 0;
-    int li = scene.light_sampler.sample(u_light, pick);
-    if (li < 0 || !(pick > 0)) return 0;
-    const Light& light = scene.lights[size_t(li)];
-    EmitSample e = sample_Le(light, u_pos, u_dir);
-    if (!(e.pdf_pos_a > 0) || !(e.pdf_dir_w > 0) || e.Le.is_black()) return 0;
+    LightPathStart s;
+    s.light = scene.light_sampler.sample(u_light, s.pick);
+    if (s.light < 0 || !(s.pick > 0)) return std::nullopt;
+    const Light& light = scene.lights[size_t(s.light)];
+    s.emit = sample_Le(light, u_pos, u_dir);
+    const EmitSample& e = s.emit;
+    if (!(e.pdf_pos_a > 0) || !(e.pdf_dir_w > 0) || e.Le.is_black()) return std::nullopt;
+    s.infinite = is_infinite_light(light);
+    // Point and spot lights have no surface: no cosine at the origin.
+    float cos_l = e.n_light == Vec3f(0) ? 1.0f : std::abs(dot(e.n_light, e.ray.d));
+    s.beta = e.Le * (cos_l / (s.pick * e.pdf_pos_a * e.pdf_dir_w));
+    s.ray = e.ray;
+    if (!s.infinite && !(e.n_light == Vec3f(0))) {
+        // The origin lies on the emitting surface: step off it as spawned rays do, with a bound on
+        // the rounding of an interpolated point, or the walk would find the emitter itself at t = 0.
+        Vec3f p_error = abs(s.ray.o) * gamma_bound(16) + Vec3f(1e-30f);
+        s.ray.o = offset_ray_origin(s.ray.o, p_error, e.n_light, s.ray.d);
+    }
+    return s;
+}
+
+template <SampleStream Stream>
+int generate_light_subpath(const Scene& scene, Stream& sampler, int max_vertices, PathVertex* path, uint64_t& rays,
+                           const SubpathTestHooks* hooks) {
+    if (max_vertices <= 0) return 0;
+    const std::optional<LightPathStart> start = start_light_path(scene, sampler);
+    if (!start) return 0;
+    const EmitSample& e = start->emit;
     PathVertex& v0 = path[0];
     v0 = PathVertex{};
     v0.type = VertexType::Light;
     v0.p = e.ray.o;
     v0.ng = e.n_light;
-    v0.light = li;
-    v0.infinite = is_infinite_light(light);
-    v0.beta = e.Le / (pick * e.pdf_pos_a);
-    v0.pdf_fwd = pick * e.pdf_pos_a;
-    // Point and spot lights have no surface: no cosine at the origin.
-    float cos_l = e.n_light == Vec3f(0) ? 1.0f : std::abs(dot(e.n_light, e.ray.d));
-    Spectrum beta = e.Le * (cos_l / (pick * e.pdf_pos_a * e.pdf_dir_w));
-    Ray ray = e.ray;
-    if (!v0.infinite && !(e.n_light == Vec3f(0))) {
-        // The origin lies on the emitting surface: step off it as spawned rays do, with a bound on
-        // the rounding of an interpolated point, or the walk would find the emitter itself at t = 0.
-        Vec3f p_error = abs(ray.o) * gamma_bound(16) + Vec3f(1e-30f);
-        ray.o = offset_ray_origin(ray.o, p_error, e.n_light, ray.d);
-    }
-    int n = random_walk(scene, ray, sampler, beta, e.pdf_dir_w, max_vertices - 1, Transport::Importance, path + 1, rays,
-                        hooks) + 1;
+    v0.light = start->light;
+    v0.infinite = start->infinite;
+    v0.beta = e.Le / (start->pick * e.pdf_pos_a);
+    v0.pdf_fwd = start->pick * e.pdf_pos_a;
+    int n = random_walk(scene, start->ray, sampler, start->beta, e.pdf_dir_w, max_vertices - 1, Transport::Importance,
+                        path + 1, rays, hooks) + 1;
     if (v0.infinite) {
         // For infinite lights the roles swap: the "position" is the direction (solid angle, over all
         // infinite lights), the "direction" the point on the disk, whose planar density becomes an
@@ -158,7 +169,8 @@ int generate_light_subpath(const Scene& scene, Stream& sampler, int max_vertices
     template int random_walk<S>(const Scene&, Ray, S&, Spectrum, float, int, Transport, PathVertex*, uint64_t&, \
                                 const SubpathTestHooks*);                                                       \
     template int generate_camera_subpath<S>(const Scene&, const Ray&, S&, int, PathVertex*, uint64_t&);          \
-    template int generate_light_subpath<S>(const Scene&, S&, int, PathVertex*, uint64_t&, const SubpathTestHooks*);
+    template int generate_light_subpath<S>(const Scene&, S&, int, PathVertex*, uint64_t&, const SubpathTestHooks*); \
+    template std::optional<LightPathStart> start_light_path<S>(const Scene&, S&);
 NEU_SUBPATH_FOR(Sampler)
 NEU_SUBPATH_FOR(RngStream)
 NEU_SUBPATH_FOR(PssSampler)

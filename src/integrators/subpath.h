@@ -24,6 +24,21 @@ int random_walk(const Scene& scene, Ray ray, Stream& stream, Spectrum beta, floa
 template <SampleStream Stream>
 int generate_camera_subpath(const Scene& scene, const Ray& ray, Stream& stream, int max_vertices, PathVertex* path,
                             uint64_t& rays);
+/// The first ray of a light path: a light chosen by power (index, probability), the emission sample,
+/// the ray stepped off an emitting surface, and the throughput Le |cos| / (pick pdf_pos pdf_dir)
+/// it carries into the scene.
+struct LightPathStart {
+    Ray ray;
+    Spectrum beta;
+    EmitSample emit;
+    int light = -1;
+    float pick = 0;
+    bool infinite = false;
+};
+/// Draws 5 numbers (light, position, direction); nullopt when no light can emit along the sample.
+template <SampleStream Stream>
+std::optional<LightPathStart> start_light_path(const Scene& scene, Stream& stream);
+
 /// Light subpath: a light chosen by power, a point and direction from sample_Le, then a walk.
 template <SampleStream Stream>
 int generate_light_subpath(const Scene& scene, Stream& stream, int max_vertices, PathVertex* path, uint64_t& rays,

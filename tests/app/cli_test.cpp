@@ -459,6 +459,22 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "bdpt     bidirectional path tracing with MIS over all (s, t) strategies\n" + depth +
               "           write_strategies  string default \"\"                      folder to write each (s, t) strategy's "
               "weighted and unweighted EXR into (\"\" = none)\n"
+              "photon   photon mapping: global and caustic maps, final gathering (biased; --spp: camera samples)\n" + depth +
+              "           photons           int    default 0      in [0, 1073741824] light paths traced for the global map (0 = the image's pixel count)\n"
+              "           caustic_photons   int    default 0      in [0, 1073741824] light paths traced for the caustic map (0 = as many as photons)\n"
+              "           lookup            enum   default \"knn\"  one of knn, radius density estimate: the k nearest photons, or all within a fixed radius\n"
+              "           k                 int    default 50     in [1, 100000]   photons per k-nearest estimate\n"
+              "           radius            float  default 0      >= 0             fixed radius, or the largest k-nearest radius (0 = eight pixel widths at the look-at distance)\n"
+              "           gather_rays       int    default 16     in [0, 65536]    final-gather rays per camera sample (0 = read the global map at the first hit)\n"
+              "           kernel            enum   default \"box\"  one of box, cone, epanechnikov weight of a photon by its distance\n"
+              "ppm      progressive photon mapping: one hit point per pixel, shrinking radii (--spp: iterations)\n" + depth +
+              "           photons           int    default 0      in [0, 1073741824] light paths traced per iteration (0 = the image's pixel count)\n"
+              "           radius            float  default 0      >= 0             initial gather radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
+              "           alpha             float  default 0.6666667 in [0.001, 1]    fraction of new photons kept per iteration; radii shrink faster below 1\n"
+              "sppm     stochastic progressive photon mapping (--spp: iterations)\n" + depth +
+              "           photons           int    default 0      in [0, 1073741824] light paths traced per iteration (0 = the image's pixel count)\n"
+              "           radius            float  default 0      >= 0             initial gather radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
+              "           alpha             float  default 0.6666667 in [0.001, 1]    fraction of new photons kept per iteration; radii shrink faster below 1\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"

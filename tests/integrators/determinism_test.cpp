@@ -83,7 +83,7 @@ TEST_P(EveryIntegrator, BitIdenticalForAnyThreadCountPassSplitAndRerun) {
     EXPECT_EQ(differing_pixels(ref.image, render_with(scene, name, 6, 3, 2, 1).image), 0u) << name << ", passes of 1 spp";
     // Another seed changes the image: almost everywhere for the transport integrators, along
     // edges (where the pixel's samples straddle two surfaces) for the first-hit debug views.
-    const bool transport = name == "path" || name == "light" || name == "bdpt";
+    const bool transport = name != "ao" && name != "normals" && name != "albedo";
     EXPECT_GT(differing_pixels(ref.image, render_with(scene, name, 6, 4, 2).image), transport ? ref.image.pixels.size() / 4 : 10)
         << name << ": another seed must change the image";
 }
@@ -100,7 +100,7 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
     d.width = 1024;
     d.height = 1024;  // one pass of BDPT takes seconds here
     scene.scene->camera = Camera(d);
-    for (const char* name : {"bdpt", "path", "light"}) {
+    for (const char* name : {"bdpt", "path", "light", "sppm", "photon"}) {
         auto integ = make_integrator(name);
         std::atomic<bool> cancel{false};
         RenderOptions opt = options_for(scene);

@@ -1,0 +1,235 @@
+#include "integrators/photon/sppm.h"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "core/parallel.h"
+#include "film/filter.h"
+#include "integrators/direct_light.h"
+#include "integrators/sample_streams.h"
+#include "integrators/photon/photon.h"
+#include "range_search/hash_grid.h"
+
+namespace neumann {
+
+namespace {
+
+/// What one pixel keeps from iteration to iteration (Hachisuka & Jensen 2009, eqs. 5-9).
+struct PixelStats {
+    float radius = 0;
+    double n = 0;                 // accumulated photon count N_i (fractional after the alpha cut)
+    double tau[3] = {0, 0, 0};    // accumulated flux times the camera throughput, scaled with r^2
+};
+
+/// What the pixel's visible point gathered in the pass under way; committed by end_pass only, so
+/// that a pass dropped by Ctrl-C leaves every pixel as the last finished pass left it.
+struct PixelGather {
+    Spectrum phi;     // sum of camera throughput x f x photon throughput
+    uint32_t m = 0;   // photons found
+};
+
+/// Light sampling only (no MIS): the visible point does not continue its path, so a light can
+/// only be found by sampling it.
+Spectrum direct_light_at(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf, const Vec3f& wo,
+                         float u_light, Vec2f u_pos, uint64_t& rays) {
+    int light;
+    float pick;
+    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
+    if (!usable(ls)) return {};
+    const Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
+    if (f.is_black()) return {};
+    const Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
+    ++rays;
+    if (scene.occluded(shadow)) return {};
+    return f * ls.radiance / (ls.pdf_w * pick);
+}
+
+}  // namespace
+
+struct SppmIntegrator::State {
+    CropWindow window;
+    std::vector<PixelStats> stats;     // per window pixel
+    std::vector<PixelGather> gather;   // per window pixel, this pass
+    PhotonSet photons;
+    HashGrid grid;
+    int64_t paths_per_iteration = 0;
+    int64_t paths_traced = 0;          // by finished passes
+    uint64_t photons_stored = 0;
+    uint64_t photon_rays = 0;          // by finished passes
+    double build_ms = 0;               // range search builds, finished passes
+    int iterations = 0;
+    float max_radius = 0;
+
+    PixelStats& at(int x, int y) { return stats[size_t(y - window.y0) * size_t(window.width()) + size_t(x - window.x0)]; }
+    PixelGather& gather_at(int x, int y) {
+        return gather[size_t(y - window.y0) * size_t(window.width()) + size_t(x - window.x0)];
+    }
+};
+
+ParamSpec SppmIntegrator::params() {
+    return {int_param("photons", 0, 0, 1 << 30, "light paths traced per iteration (0 = the image's pixel count)"),
+            float_param("radius", 0, 0, infinity,
+                        "initial gather radius in scene units (0 = two pixel widths at the camera's look-at distance)"),
+            float_param("alpha", 2.0f / 3.0f, 1e-3f, 1, "fraction of new photons kept per iteration; radii shrink faster below 1")};
+}
+
+SppmIntegrator::SppmIntegrator(const ParamSet& p, bool fixed_hit_points)
+    : photons_(p.get_int("photons")), radius_(p.get_float("radius")), alpha_(p.get_float("alpha")), fixed_(fixed_hit_points) {}
+
+float auto_photon_radius(const Scene& scene) {
+    const CameraDesc& d = scene.camera.desc();
+    const float dist = std::max(length(d.look_at - d.position), 1e-6f);
+    const int shorter = std::max(1, std::min(d.width, d.height));
+    const float pixel = 2 * dist * std::tan(0.5f * d.fov_deg * pi / 180) / float(shorter);
+    return 2 * pixel;
+}
+
+RenderResult SppmIntegrator::render(const Scene& scene, const RenderOptions& options) const {
+    State state;
+    state.window = render_window(options.crop, scene.camera.width(), scene.camera.height());
+    const size_t pixels = size_t(state.window.width()) * size_t(state.window.height());
+    const float r0 = radius_ > 0 ? radius_ : auto_photon_radius(scene);
+    state.stats.assign(pixels, PixelStats{r0, 0, {0, 0, 0}});
+    state.gather.assign(pixels, PixelGather{});
+    state.paths_per_iteration = photons_ > 0 ? photons_ : int64_t(scene.camera.width()) * scene.camera.height();
+    state.max_radius = r0;
+    state_ = &state;
+    RenderResult result = PixelIntegrator::render(scene, options);
+    state_ = nullptr;
+
+    // The photon part of each pixel: tau / (N_e pi r^2), N_e the light paths of all iterations
+    // (eq. 11); the film holds the mean of the emitted and direct light of the iterations.
+    const double emitted = double(state.paths_traced) * test_hooks.photon_count_scale;
+    if (emitted > 0)
+        for (int y = 0; y < state.window.height(); ++y)
+            for (int x = 0; x < state.window.width(); ++x) {
+                const PixelStats& s = state.stats[size_t(y) * size_t(state.window.width()) + size_t(x)];
+                const double area = pi * std::pow(double(s.radius), double(test_hooks.area_exponent));
+                if (!(area > 0)) continue;
+                Spectrum& out = result.image.at(x, y);
+                for (int c = 0; c < 3; ++c) out[c] += float(s.tau[c] / (emitted * area));
+            }
+    result.rays += state.photon_rays;
+    result.extra_stats = {{"iterations", double(state.iterations)},
+                          {"photon_paths", double(state.paths_traced)},
+                          {"photons_stored", double(state.photons_stored)},
+                          {"range_search_build_ms", state.build_ms},
+                          {"final_max_radius", double(state.max_radius)}};
+    return result;
+}
+
+void SppmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const {
+    State& st = *state_;
+    PhotonTracing t;
+    t.paths = st.paths_per_iteration;
+    t.seed = options.seed;
+    t.cancel = options.cancel;
+    t.iteration = pass.first_sample;
+    // A photon after k bounces merged at a visible point behind d delta bounces of the camera
+    // path makes a path of k + 1 + d scattering events; d >= 0, and direct light (k = 0) is
+    // sampled at the visible point instead.
+    t.max_bounces = std::max(0, options.max_depth - 1);
+    t.min_bounces = 1;
+    trace_photons(scene, t, st.photons);
+    float r_max = 0;
+    for (const PixelStats& s : st.stats) r_max = std::max(r_max, s.radius);
+    st.max_radius = r_max;
+    const auto t0 = std::chrono::steady_clock::now();
+    st.grid.build(st.photons.positions, std::max(r_max, 1e-30f));
+    st.build_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Spectrum SppmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const {
+    State& st = *state_;
+    const Scene& scene = ctx.scene;
+    const int max_depth = ctx.options.max_depth;
+    // PPM replays the first iteration's camera path (its ray and delta bounces); the light
+    // sampling at the hit point still draws new numbers every iteration.
+    if (fixed_) sampler.start_pixel_sample(x, y, 0);
+    RngStream direct_rng{Pcg32::stream(hash_combine(ctx.options.seed, 0x70706d64ull), (uint64_t(uint32_t(y)) << 32) | uint32_t(x),
+                                       uint64_t(uint32_t(index)))};
+    const Vec2f offset = ctx.filter.sample_offset(sampler.get_pixel_2d());
+    const Vec2f lens = sampler.get_2d();
+    Ray ray = scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
+    ++ctx.counters.rays;
+    Spectrum L(0.0f), beta(1.0f);
+    for (int depth = 0;; ++depth) {
+        SurfaceHit hit;
+        if (!scene.intersect(ray, hit)) {
+            for (int li : scene.infinite_lights) L += beta * Le_infinite(scene.lights[size_t(li)], ray.d);
+            return L;
+        }
+        if (hit.light >= 0) L += beta * L_emitted(scene.lights[size_t(hit.light)], hit.ng, -ray.d);
+        if (depth >= max_depth) return L;
+        const SurfaceBsdf bsdf(scene, hit);
+        const Vec3f wo = -ray.d;
+        if (!bsdf.is_delta()) {
+            // The visible point: light sampled directly, photons of at most max_depth - depth - 1
+            // bounces gathered within the pixel's radius.
+            const float u_light = fixed_ ? direct_rng.get_1d() : sampler.get_1d();
+            const Vec2f u_pos = fixed_ ? direct_rng.get_2d() : sampler.get_2d();
+            if (scene.light_sampler.size() > 0)
+                L += beta * direct_light_at(scene, hit, bsdf, wo, u_light, u_pos, ctx.counters.rays);
+            const float r = st.at(x, y).radius;
+            const float r2 = r * r;
+            const int max_bounces = max_depth - depth - 1;
+            Spectrum phi(0.0f);
+            uint32_t m = 0;
+            const std::vector<Photon>& photons = st.photons.photons;
+            st.grid.for_each_in_radius(hit.p, [&](uint32_t i) {
+                const Photon& ph = photons[i];
+                if (distance_squared(ph.p, hit.p) > r2 || int(ph.bounces) > max_bounces) return;
+                ++m;
+                phi += merge_f(bsdf, wo, ph) * ph.beta;
+            });
+            PixelGather& g = st.gather_at(x, y);
+            g.phi = beta * phi;
+            g.m = m;
+            return L;
+        }
+        const float u_lobe = sampler.get_1d();
+        const Vec2f u_dir = sampler.get_2d();
+        auto bs = bsdf.sample(wo, u_lobe, u_dir, Transport::Radiance);
+        if (!bs) return L;
+        beta *= bs->weight;
+        if (beta.is_black()) return L;
+        ray = spawn_ray(hit, bs->wi);
+        ++ctx.counters.rays;
+    }
+}
+
+void SppmIntegrator::end_pass(const Scene&, const RenderOptions&, const PassInfo&) const {
+    State& st = *state_;
+    const double alpha = alpha_;
+    parallel_for(0, int64_t(st.stats.size()), [&](int64_t i) {
+        PixelStats& s = st.stats[size_t(i)];
+        PixelGather& g = st.gather[size_t(i)];
+        if (g.m > 0) {
+            // N_{i+1} = N_i + alpha M, R_{i+1} = R_i sqrt(N_{i+1} / (N_i + M)), and the flux so far
+            // scaled to the smaller disk (eqs. 5-8).
+            const double n_new = s.n + alpha * g.m;
+            const double shrink = n_new / (s.n + g.m);
+            for (int c = 0; c < 3; ++c) s.tau[c] = (s.tau[c] + double(g.phi[c])) * shrink;
+            s.radius = float(double(s.radius) * std::sqrt(shrink));
+            s.n = n_new;
+        }
+        g = PixelGather{};
+    }, 1024);
+    st.paths_traced += st.photons.paths;
+    st.photons_stored += st.photons.photons.size();
+    st.photon_rays += st.photons.rays;
+    ++st.iterations;
+}
+
+std::string SppmIntegrator::pass_status() const {
+    if (!state_) return {};
+    float r_max = 0;
+    double r_sum = 0;
+    for (const PixelStats& s : state_->stats) { r_max = std::max(r_max, s.radius); r_sum += s.radius; }
+    return fmt::format("iteration {}, radius mean {:.3g} max {:.3g}", state_->iterations,
+                       r_sum / double(std::max<size_t>(1, state_->stats.size())), r_max);
+}
+
+}  // namespace neumann
