@@ -9,6 +9,7 @@
 #include "integrators/path.h"
 #include "integrators/photon/photon_mapping.h"
 #include "integrators/photon/sppm.h"
+#include "integrators/vcm/vcm.h"
 
 namespace neumann {
 
@@ -21,6 +22,8 @@ std::unique_ptr<Integrator> make_plain(const ParamSet&) { return std::make_uniqu
 ParamSpec no_params() { return {}; }
 std::unique_ptr<Integrator> make_ppm(const ParamSet& p) { return std::make_unique<SppmIntegrator>(p, true); }
 std::unique_ptr<Integrator> make_sppm(const ParamSet& p) { return std::make_unique<SppmIntegrator>(p, false); }
+std::unique_ptr<Integrator> make_vcm(const ParamSet& p) { return std::make_unique<VcmIntegrator>(p, false); }
+std::unique_ptr<Integrator> make_bpm(const ParamSet& p) { return std::make_unique<VcmIntegrator>(p, true); }
 
 }  // namespace
 
@@ -36,6 +39,10 @@ const std::vector<IntegratorEntry>& integrator_table() {
         {"ppm", "progressive photon mapping: one hit point per pixel, shrinking radii (--spp: iterations)", make_ppm,
          SppmIntegrator::params, true},
         {"sppm", "stochastic progressive photon mapping (--spp: iterations)", make_sppm, SppmIntegrator::params, true},
+        {"vcm", "vertex connection and merging: BDPT's connections and photon merging under one MIS (--spp: iterations)",
+         make_vcm, VcmIntegrator::params, true},
+        {"bpm", "bidirectional photon mapping: merging at every camera vertex, with MIS (--spp: iterations)", make_bpm,
+         VcmIntegrator::bpm_params, true},
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},

@@ -475,6 +475,14 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           photons           int    default 0      in [0, 1073741824] light paths traced per iteration (0 = the image's pixel count)\n"
               "           radius            float  default 0      >= 0             initial gather radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
               "           alpha             float  default 0.6666667 in [0.001, 1]    fraction of new photons kept per iteration; radii shrink faster below 1\n"
+              "vcm      vertex connection and merging: BDPT's connections and photon merging under one MIS (--spp: iterations)\n" + depth +
+              "           radius            float  default 0      >= 0             initial merging radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
+              "           alpha             float  default 0.75   in [0.001, 1]    radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed\n"
+              "           connections       bool   default true   true or false    vertex connections (BDPT's techniques, light tracing, next-event estimation)\n"
+              "           merging           bool   default true   true or false    vertex merging (density estimation at every camera vertex)\n"
+              "bpm      bidirectional photon mapping: merging at every camera vertex, with MIS (--spp: iterations)\n" + depth +
+              "           radius            float  default 0      >= 0             initial merging radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
+              "           alpha             float  default 0.75   in [0.001, 1]    radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"

@@ -24,43 +24,12 @@ namespace neumann {
 namespace {
 
 using test::Estimate;
+using test::image_estimate;
+using test::params_of;
 
 constexpr float kLe = 0.5f, kRho = 0.6f;
 
 double series(int n) { return kLe * (1 - std::pow(double(kRho), n + 1)) / (1 - kRho); }
-
-ParamSet params_of(const std::string& name, const std::vector<std::pair<std::string, ParamValue>>& values) {
-    const IntegratorEntry* e = find_integrator(name);
-    EXPECT_TRUE(e != nullptr) << name;
-    ParamSet p(e->params());
-    for (const auto& [k, v] : values) p.set(k, v);
-    return p;
-}
-
-/// Whole-image mean and its standard error over `runs` independent seeds.
-Estimate image_estimate(const LoadedScene& scene, const Integrator& integ, int spp, int max_depth, int runs,
-                        uint64_t seed_base) {
-    std::vector<double> means;
-    for (int k = 0; k < runs; ++k) {
-        RenderOptions opt = test::options_for(scene);
-        opt.spp = spp;
-        opt.seed = stat::test_seed(seed_base) + uint64_t(k);
-        opt.max_depth = max_depth;
-        const RenderResult r = integ.render(*scene.scene, opt);
-        EXPECT_EQ(r.invalid_samples, 0u);
-        double sum = 0;
-        for (const Spectrum& v : r.image.pixels) sum += v.average();
-        means.push_back(sum / double(r.image.pixels.size()));
-    }
-    Estimate e;
-    e.runs = runs;
-    for (double m : means) e.mean += m;
-    e.mean /= runs;
-    double var = 0;
-    for (double m : means) var += (m - e.mean) * (m - e.mean);
-    e.se = std::sqrt(var / (runs - 1) / runs);
-    return e;
-}
 
 struct SphereCase {
     std::string integrator;

@@ -10,6 +10,8 @@
 
 #include "core/parallel.h"
 #include "integrators/integrator.h"
+#include "integrators/params.h"
+#include "integrators/registry.h"
 #include "scene_file/scene_file.h"
 #include "stat/seed.h"
 
@@ -72,6 +74,40 @@ inline Estimate region_estimate(const LoadedScene& scene, const std::string& int
     for (double m : means) var += (m - e.mean) * (m - e.mean);
     var /= std::max(1, runs - 1);
     e.se = std::sqrt(var / runs);
+    return e;
+}
+
+/// The integrator's declared parameters with some of them set.
+inline ParamSet params_of(const std::string& name, const std::vector<std::pair<std::string, ParamValue>>& values) {
+    const IntegratorEntry* e = find_integrator(name);
+    EXPECT_TRUE(e != nullptr) << name;
+    ParamSet p(e->params());
+    for (const auto& [k, v] : values) p.set(k, v);
+    return p;
+}
+
+/// Whole-image mean and its standard error over `runs` independent seeds, for an integrator object.
+inline Estimate image_estimate(const LoadedScene& scene, const Integrator& integ, int spp, int max_depth, int runs,
+                               uint64_t seed_base) {
+    std::vector<double> means;
+    for (int k = 0; k < runs; ++k) {
+        RenderOptions opt = options_for(scene);
+        opt.spp = spp;
+        opt.seed = stat::test_seed(seed_base) + uint64_t(k);
+        opt.max_depth = max_depth;
+        const RenderResult r = integ.render(*scene.scene, opt);
+        EXPECT_EQ(r.invalid_samples, 0u);
+        double sum = 0;
+        for (const Spectrum& v : r.image.pixels) sum += v.average();
+        means.push_back(sum / double(r.image.pixels.size()));
+    }
+    Estimate e;
+    e.runs = runs;
+    for (double m : means) e.mean += m;
+    e.mean /= runs;
+    double var = 0;
+    for (double m : means) var += (m - e.mean) * (m - e.mean);
+    e.se = std::sqrt(var / (runs - 1) / runs);
     return e;
 }
 

@@ -78,14 +78,15 @@ void trace_photons(const Scene& scene, const PhotonTracing& opt, PhotonSet& out)
     out.paths = std::max<int64_t>(opt.paths, 0);
 }
 
-Spectrum merge_f(const SurfaceBsdf& bsdf, const Vec3f& wo, const Photon& ph) {
-    Vec3f wi = ph.wi;
-    const float facing = dot(ph.n, bsdf.ng);
-    if (std::abs(facing) > 0.5f) {
-        const float cos_here = dot(wi, bsdf.ng);
-        const bool want_positive = (dot(ph.wi, ph.n) > 0) == (facing > 0);
-        if ((cos_here > 0) != want_positive) wi = wi - bsdf.ng * (2 * cos_here);
-    }
+Vec3f merge_direction(const SurfaceBsdf& bsdf, const Vec3f& wi, const Vec3f& n) {
+    const float facing = dot(n, bsdf.ng);
+    if (!(std::abs(facing) > 0.5f)) return wi;
+    const float cos_here = dot(wi, bsdf.ng);
+    const bool want_positive = (dot(wi, n) > 0) == (facing > 0);
+    return (cos_here > 0) == want_positive ? wi : wi - bsdf.ng * (2 * cos_here);
+}
+
+Spectrum merge_f(const SurfaceBsdf& bsdf, const Vec3f& wo, const Vec3f& wi) {
     const float cos_s = std::abs(dot(bsdf.frame.n, wi));
     if (!(cos_s > 1e-6f)) return {};
     return bsdf.eval(wo, wi, Transport::Radiance) / cos_s;

@@ -44,13 +44,22 @@ struct PhotonSet {
 /// Russian roulette on the throughput after each bounce, into out (its memory is reused).
 void trace_photons(const Scene& scene, const PhotonTracing& opt, PhotonSet& out);
 
-/// f(wo, wi) of photon ph in a density estimate at a surface with BSDF bsdf: the BSDF value
-/// without the cosine of wi (the density of the photons on the surface holds it). On a curved
-/// surface a photon found a little way off arrived on its own tangent plane; when the two surfaces
-/// face the same way (normals within 60 degrees) its direction is reflected about this tangent
-/// plane if needed, so that it arrives on the same side here as it did there (the photons around a
-/// point inside a sphere would otherwise lose those that came in grazing).
-Spectrum merge_f(const SurfaceBsdf& bsdf, const Vec3f& wo, const Photon& ph);
+/// The direction a photon (arrival direction wi, on a surface of normal n) arrives from as seen at
+/// a surface with BSDF bsdf. On a curved surface a photon found a little way off arrived on its own
+/// tangent plane; when the two surfaces face the same way (normals within 60 degrees) its direction
+/// is reflected about this tangent plane if needed, so that it arrives on the same side here as it
+/// did there (the photons around a point inside a sphere would otherwise lose those that came in
+/// grazing). Estimates and MIS weights must both use this direction.
+Vec3f merge_direction(const SurfaceBsdf& bsdf, const Vec3f& wi, const Vec3f& n);
+
+/// f(wo, wi) in a density estimate: the BSDF value without the cosine of wi (the density of the
+/// photons on the surface holds it); zero at grazing shading angles. wi from merge_direction.
+Spectrum merge_f(const SurfaceBsdf& bsdf, const Vec3f& wo, const Vec3f& wi);
+
+/// merge_f of photon ph.
+inline Spectrum merge_f(const SurfaceBsdf& bsdf, const Vec3f& wo, const Photon& ph) {
+    return merge_f(bsdf, wo, merge_direction(bsdf, ph.wi, ph.n));
+}
 
 /// Radial kernels of 2-D density estimation, normalised over the disk of radius r (their integral
 /// over it is 1): box 1/(pi r^2), cone 3/(pi r^2) (1 - d/r) (Jensen 2001, k = 1), Epanechnikov

@@ -1,0 +1,111 @@
+// Vertex connection and merging and bidirectional photon mapping against closed forms and BDPT.
+// The closed sphere of photon_test.cpp: every pixel sees Le (1 - rho^(n+1)) / (1 - rho) at max
+// depth n, and a merge ball centred on the wall cuts exactly pi r^2 of it, so merging is unbiased
+// there at every radius and the MIS weights of all techniques must sum to one for the sum to hold.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bdpt_helpers.h"
+#include "integrators/bdpt.h"
+#include "integrators/vcm/vcm.h"
+#include "render_helpers.h"
+
+namespace neumann {
+namespace {
+
+using test::Estimate;
+using test::image_estimate;
+using test::params_of;
+
+constexpr float kLe = 0.5f, kRho = 0.6f;
+double series(int n) { return kLe * (1 - std::pow(double(kRho), n + 1)) / (1 - kRho); }
+
+// Sixteen runs and four standard errors (see photon_test.cpp): a chance failure of the whole file
+// stays near 1 %. One light path per pixel and iteration: 48 x 48 pixels give enough of them.
+constexpr int kRuns = 16, kSpp = 32;
+
+LoadedScene closed_sphere() {
+    LoadedScene scene = test::scene_from_json(test::closed_emitting_sphere_json(kLe, kRho));
+    CameraDesc d = scene.scene->camera.desc();
+    d.width = d.height = 48;
+    scene.scene->camera = Camera(d);
+    return scene;
+}
+
+void expect_series(const Estimate& e, double expected, const std::string& what) {
+    EXPECT_LE(std::abs(e.mean - expected), 4 * e.se + 1e-6 * expected) << what << ": mean " << e.mean << " expected " << expected << " se " << e.se;
+    EXPECT_LE(e.se, 0.005 * expected) << what << ": too noisy to be a test (se " << e.se << ")";
+}
+
+TEST(VcmClosedSphere, EveryModeAndRadiusGivesTheSeries) {
+    auto scene = closed_sphere();
+    ASSERT_TRUE(scene);
+    // Up to a tenth of the sphere's radius. Farther out the merged light vertex and the camera
+    // vertex are visibly different points on the curved wall, and the merging weights, which take
+    // them for one, no longer sum to one with the others: 0.5 % too bright at 0.3 (docs/vcm.md).
+    for (float radius : {0.01f, 0.03f, 0.1f}) {
+        for (const std::string name : {"vcm", "bpm"}) {
+            auto integ = make_integrator(name, params_of(name, {{"radius", radius}}));
+            const Estimate e = image_estimate(scene, *integ, kSpp, 5, kRuns, 600);
+            expect_series(e, series(5), name + " radius " + std::to_string(radius));
+        }
+    }
+    // Connections only: BDPT's estimator with Georgiev's recursive weights.
+    auto vc = make_integrator("vcm", params_of("vcm", {{"merging", false}}));
+    expect_series(image_estimate(scene, *vc, kSpp, 5, kRuns, 610), series(5), "vcm without merging");
+}
+
+TEST(VcmClosedSphere, MaxDepthCountsScatteringEvents) {
+    auto scene = closed_sphere();
+    ASSERT_TRUE(scene);
+    for (int n : {0, 1, 2}) {
+        for (const std::string name : {"vcm", "bpm"}) {
+            auto integ = make_integrator(name, params_of(name, {{"radius", 0.1f}}));
+            const Estimate e = image_estimate(scene, *integ, kSpp, n, kRuns, 620);
+            expect_series(e, series(n), name + " depth " + std::to_string(n));
+            if (n > 0) {
+                EXPECT_GT(std::abs(e.mean - series(n + 1)), 6 * e.se) << name << " depth " << n;
+            }
+        }
+    }
+}
+
+TEST(VcmClosedSphere, BrokenWeightsAndNormalisationAreRejected) {
+    auto scene = closed_sphere();
+    ASSERT_TRUE(scene);
+    const ParamSet p = params_of("vcm", {{"radius", 0.1f}});
+    VcmIntegrator scaled(p, false);
+    scaled.test_hooks.merge_scale = 1.25f;  // merged light counted a quarter too strong
+    VcmIntegrator weights(p, false);
+    weights.test_hooks.drop_vm_in_dvc = true;  // the merging term missing from one partial weight
+    for (VcmIntegrator* broken : {&scaled, &weights}) {
+        const Estimate e = image_estimate(scene, *broken, kSpp, 5, kRuns, 630);
+        EXPECT_GT(std::abs(e.mean - series(5)), 5 * e.se) << "a broken estimator must be seen: mean " << e.mean;
+    }
+}
+
+TEST(VcmCornell, AgreesWithBdptEverywhere) {
+    // The box with a glossy and a glass sphere: merging, connections and their weights in every
+    // region (behind glass, on the glossy sphere, in its caustic), against BDPT block by block. The
+    // radius is that of a fine render (the default, two pixels wide, is a fifth of the box here).
+    auto scene = test::scene_from_json(test::small_cornell("area", false, 20));
+    ASSERT_TRUE(scene);
+    const int w = scene.scene->camera.width(), h = scene.scene->camera.height();
+    const std::vector<bool> all(size_t(w * h), true);
+    constexpr int depth = 5, runs = 8, blocks = 4;
+    BdptIntegrator bdpt;
+    const test::BlockStats ref = test::block_stats(scene, bdpt, 64, depth, runs, blocks, all, 640);
+    for (const auto& [name, values] : std::vector<std::pair<std::string, std::vector<std::pair<std::string, ParamValue>>>>{
+             {"vcm", {{"radius", 0.02f}}}, {"bpm", {{"radius", 0.02f}}}, {"vcm", {{"merging", false}}}}) {
+        auto integ = make_integrator(name, params_of(name, values));
+        const test::BlockStats st = test::block_stats(scene, *integ, 64, depth, runs, blocks, all, 650);
+        const test::Agreement g = test::compare(st, ref);
+        const std::string what = name + (values.size() == 1 && values[0].first == "merging" ? " without merging" : "");
+        EXPECT_TRUE(test::agrees(g)) << what << ": " << test::describe(g);
+        EXPECT_LT(g.image_rel_se, 0.02) << what << ": too noisy to be a test";
+    }
+}
+
+}  // namespace
+}  // namespace neumann
