@@ -109,3 +109,33 @@ TEST(VcmCornell, AgreesWithBdptEverywhere) {
 
 }  // namespace
 }  // namespace neumann
+
+namespace neumann {
+namespace {
+
+TEST(VcmAndSppm, EveryLightTypeAgreesWithBdpt) {
+    // Point and spot lights (delta positions), a directional light (delta direction) and a constant
+    // environment (an infinite light with a density): light paths start from each, and the
+    // weights' light densities differ for each. Pixels that see glass first are left out: through it
+    // a caustic of a delta light is an L S D S E path, which merging finds and BDPT cannot.
+    for (const auto& [what, json] : std::vector<std::pair<std::string, std::string>>{
+             {"point", test::small_cornell("point", false, 16)},
+             {"spot", test::small_cornell("spot", false, 16)},
+             {"environment and directional", test::env_scene(16)}}) {
+        auto scene = test::scene_from_json(json);
+        ASSERT_TRUE(scene);
+        const std::vector<bool> mask = test::light_tracing_visible(*scene.scene);
+        constexpr int depth = 4, runs = 8, blocks = 2;
+        BdptIntegrator bdpt;
+        const test::BlockStats ref = test::block_stats(scene, bdpt, 64, depth, runs, blocks, mask, 700);
+        for (const std::string name : {"vcm", "sppm"}) {
+            auto integ = make_integrator(name, params_of(name, {{"radius", 0.02f}}));
+            const test::BlockStats st = test::block_stats(scene, *integ, 64, depth, runs, blocks, mask, 710);
+            const test::Agreement g = test::compare(st, ref);
+            EXPECT_TRUE(test::agrees(g)) << name << ", " << what << ": " << test::describe(g);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace neumann

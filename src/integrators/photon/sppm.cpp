@@ -46,6 +46,14 @@ Spectrum direct_light_at(const Scene& scene, const SurfaceHit& hit, const Surfac
     return f * ls.radiance / (ls.pdf_w * pick);
 }
 
+/// BSDFs without a diffuse part (rough conductors and dielectrics, Phong without kd): the camera
+/// path continues through them instead of gathering there.
+bool glossy_only(const Bsdf& b) {
+    if (std::holds_alternative<RoughConductor>(b) || std::holds_alternative<RoughDielectric>(b)) return true;
+    if (const Phong* p = std::get_if<Phong>(&b)) return p->kd.is_black();
+    return false;
+}
+
 }  // namespace
 
 struct SppmIntegrator::State {
@@ -155,17 +163,37 @@ Spectrum SppmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
     Ray ray = scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
     ++ctx.counters.rays;
     Spectrum L(0.0f), beta(1.0f);
+    bool specular_bounce = true;  // the last vertex was the camera or a delta lobe: no MIS for emitters
+    float prev_pdf_w = 0;         // of the glossy BSDF sample that made the ray (otherwise unused)
+    Vec3f prev_p = ray.o;
     for (int depth = 0;; ++depth) {
         SurfaceHit hit;
         if (!scene.intersect(ray, hit)) {
-            for (int li : scene.infinite_lights) L += beta * Le_infinite(scene.lights[size_t(li)], ray.d);
+            for (int li : scene.infinite_lights) {
+                const Light& light = scene.lights[size_t(li)];
+                const Spectrum Le = Le_infinite(light, ray.d);
+                if (Le.is_black()) continue;
+                const float w = specular_bounce ? 1.0f
+                    : power_heuristic(prev_pdf_w, pdf_Li(light, prev_p, ray.d, {}, {}) * scene.light_sampler.pmf(li));
+                L += beta * Le * w;
+            }
             return L;
         }
-        if (hit.light >= 0) L += beta * L_emitted(scene.lights[size_t(hit.light)], hit.ng, -ray.d);
+        if (hit.light >= 0) {
+            const Light& light = scene.lights[size_t(hit.light)];
+            const Spectrum Le = L_emitted(light, hit.ng, -ray.d);
+            if (!Le.is_black()) {
+                const float w = specular_bounce ? 1.0f
+                    : power_heuristic(prev_pdf_w, pdf_Li(light, prev_p, ray.d, hit.p, hit.ng) *
+                                                      scene.light_sampler.pmf(hit.light));
+                L += beta * Le * w;
+            }
+        }
         if (depth >= max_depth) return L;
         const SurfaceBsdf bsdf(scene, hit);
         const Vec3f wo = -ray.d;
-        if (!bsdf.is_delta()) {
+        const bool gather_here = !bsdf.is_delta() && (!glossy_only(bsdf.bsdf) || depth + 1 >= max_depth);
+        if (gather_here) {
             // The visible point: light sampled directly, photons of at most max_depth - depth - 1
             // bounces gathered within the pixel's radius.
             const float u_light = fixed_ ? direct_rng.get_1d() : sampler.get_1d();
@@ -189,12 +217,23 @@ Spectrum SppmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
             g.m = m;
             return L;
         }
+        if (!bsdf.is_delta()) {
+            // A glossy-only surface (rough metal or glass): a density estimate with its spiky lobe
+            // would be all noise, so the camera path goes on, with next-event estimation and MIS
+            // as in the path tracer (pbrt-v4's SPPM does the same).
+            const float u_light = fixed_ ? direct_rng.get_1d() : sampler.get_1d();
+            const Vec2f u_pos = fixed_ ? direct_rng.get_2d() : sampler.get_2d();
+            if (scene.light_sampler.size() > 0) add_direct_light(scene, hit, bsdf, wo, beta, u_light, u_pos, L, ctx.counters.rays);
+        }
         const float u_lobe = sampler.get_1d();
         const Vec2f u_dir = sampler.get_2d();
         auto bs = bsdf.sample(wo, u_lobe, u_dir, Transport::Radiance);
         if (!bs) return L;
         beta *= bs->weight;
         if (beta.is_black()) return L;
+        specular_bounce = bs->is_delta;
+        prev_pdf_w = bs->pdf;
+        prev_p = hit.p;
         ray = spawn_ray(hit, bs->wi);
         ++ctx.counters.rays;
     }
