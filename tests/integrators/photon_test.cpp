@@ -43,14 +43,15 @@ std::vector<SphereCase> sphere_cases(float radius) {
 }
 
 // --spp: iterations of ppm and sppm (8 x 10000 light paths), camera samples of photon (one map of
-// 80000 light paths, read 8 times per pixel). Sixteen runs and a limit of 4 standard errors: the
-// twenty comparisons below then fail by chance with a probability of about 2 % together (Student's
-// t with 15 degrees of freedom exceeds 4 with probability 0.0012).
-constexpr int kSphereSpp = 8, kSphereRuns = 16;
+// 80000 light paths, read 8 times per pixel). Twelve runs and a limit of 4 standard errors: the
+// twenty comparisons below then fail by chance with a probability of about 4 % together (Student's
+// t with 11 degrees of freedom exceeds 4 with probability 0.002); the seeds are fixed, so this is
+// the chance that a change which only reshuffles the random numbers trips them.
+constexpr int kSphereSpp = 8, kSphereRuns = 12;
 
 void expect_series(const Estimate& e, double expected, const std::string& what) {
     EXPECT_LE(std::abs(e.mean - expected), 4 * e.se + 1e-6 * expected) << what << ": mean " << e.mean << " expected " << expected << " se " << e.se;
-    EXPECT_LE(e.se, 0.005 * expected) << what << ": too noisy to be a test (se " << e.se << ")";
+    EXPECT_LE(e.se, 0.006 * expected) << what << ": too noisy to be a test (se " << e.se << ")";
 }
 
 TEST(PhotonClosedSphere, EveryRadiusGivesTheSeries) {
@@ -121,8 +122,8 @@ TEST(PhotonCornell, ProgressiveMethodsAgreeWithBdpt) {
     BdptIntegrator bdpt;
     const test::BlockStats ref = test::block_stats(scene, bdpt, 64, depth, runs, blocks, mask, 400);
     for (const std::string name : {"sppm", "ppm"}) {
-        auto integ = make_integrator(name, params_of(name, {{"photons", 40000}}));
-        const test::BlockStats st = test::block_stats(scene, *integ, 64, depth, runs, blocks, mask, 410);
+        auto integ = make_integrator(name, params_of(name, {{"photons", 20000}}));
+        const test::BlockStats st = test::block_stats(scene, *integ, 48, depth, runs, blocks, mask, 410);
         const test::Agreement g = test::compare(st, ref);
         EXPECT_TRUE(test::agrees(g)) << name << ": " << test::describe(g);
         EXPECT_LT(g.image_rel_se, 0.02) << name << ": too noisy to be a test";

@@ -96,7 +96,7 @@ inline Estimate image_estimate(const LoadedScene& scene, const Integrator& integ
         opt.seed = stat::test_seed(seed_base) + uint64_t(k);
         opt.max_depth = max_depth;
         const RenderResult r = integ.render(*scene.scene, opt);
-        EXPECT_EQ(r.invalid_samples, 0u);
+        EXPECT_EQ(r.invalid_samples, 0u) << integ.name() << " at depth " << max_depth << ", seed " << opt.seed;
         double sum = 0;
         for (const Spectrum& v : r.image.pixels) sum += v.average();
         means.push_back(sum / double(r.image.pixels.size()));

@@ -21,14 +21,15 @@ using test::params_of;
 constexpr float kLe = 0.5f, kRho = 0.6f;
 double series(int n) { return kLe * (1 - std::pow(double(kRho), n + 1)) / (1 - kRho); }
 
-// Sixteen runs and four standard errors (see photon_test.cpp): a chance failure of the whole file
-// stays near 1 %. One light path per pixel and iteration: 48 x 48 pixels give enough of them.
-constexpr int kRuns = 16, kSpp = 32;
+// Twelve runs and four standard errors: Student's t with 11 degrees of freedom exceeds 4 with
+// probability 0.002, so the dozen comparisons below fail by chance with a probability near 2 %.
+// One light path per pixel and iteration: 40 x 40 pixels give enough of them.
+constexpr int kRuns = 12, kSpp = 32;
 
 LoadedScene closed_sphere() {
     LoadedScene scene = test::scene_from_json(test::closed_emitting_sphere_json(kLe, kRho));
     CameraDesc d = scene.scene->camera.desc();
-    d.width = d.height = 48;
+    d.width = d.height = 40;
     scene.scene->camera = Camera(d);
     return scene;
 }

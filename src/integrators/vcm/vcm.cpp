@@ -21,6 +21,10 @@ namespace {
 /// The power heuristic's exponent on every density ratio (Georgiev's Mis(x) = x^beta, beta = 2).
 inline float mis(float x) { return x * x; }
 
+/// a b, with 0 whenever either is 0: a partial weight may overflow to infinity (a density near
+/// zero), and a technique that is off multiplies it by 0, which must not make a NaN.
+inline float mul(float a, float b) { return a == 0 || b == 0 ? 0.0f : a * b; }
+
 /// The recursive MIS quantities of a subpath at its last vertex (Georgiev 2012, technical report,
 /// section 4): dVCM for the vertex's own density, dVC and dVM for the connection and merging
 /// techniques further back.
@@ -179,7 +183,7 @@ void VcmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options,
                 PartialMis m;
                 m.dvcm = mis(direct_a / emission_w);
                 m.dvc = delta ? 0.0f : mis((finite ? cos_light : 1.0f) / emission_w);
-                m.dvm = m.dvc * mis_vc;
+                m.dvm = mul(m.dvc, mis_vc);
                 Ray ray = start->ray;
                 Spectrum beta = start->beta;
                 for (int segments = 1;; ++segments) {
@@ -205,14 +209,14 @@ void VcmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options,
                     const float cos_out = abs_cos(bsdf, bs->wi);
                     if (bs->is_delta) {
                         m.dvcm = 0;
-                        m.dvc *= mis(cos_out);
-                        m.dvm *= mis(cos_out);
+                        m.dvc = mul(m.dvc, mis(cos_out));
+                        m.dvm = mul(m.dvm, mis(cos_out));
                     } else {
                         const float pdf = bs->pdf * cont;
                         const float rev = bsdf.pdf(bs->wi, wo, Transport::Radiance) * cont;
                         const float g = mis(cos_out / pdf);
-                        const float dvc = g * (m.dvc * mis(rev) + m.dvcm + (drop_vm ? 0.0f : mis_vm));
-                        const float dvm = g * (m.dvm * mis(rev) + m.dvcm * mis_vc + 1);
+                        const float dvc = mul(g, mul(m.dvc, mis(rev)) + m.dvcm + (drop_vm ? 0.0f : mis_vm));
+                        const float dvm = mul(g, mul(m.dvm, mis(rev)) + mul(m.dvcm, mis_vc) + 1);
                         m = {mis(1 / pdf), dvc, dvm};
                     }
                     beta *= bs->weight / cont;
@@ -281,7 +285,7 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
             const float cos_here = abs_cos(v->bsdf, to_cam);
             const float camera_a = dir * pixels * cos_here / (cs->distance * cs->distance);
             const float rev = v->bsdf.pdf(to_cam, v->wo, Transport::Radiance) * v->cont;
-            const float w_light = mis(camera_a / n_light) * (mis_vm + v->mis.dvcm + v->mis.dvc * mis(rev));
+            const float w_light = mul(mis(camera_a / n_light), mis_vm + v->mis.dvcm + mul(v->mis.dvc, mis(rev)));
             const float weight = 1 / (w_light + 1);
             Spectrum L = v->beta * f * (cs->importance / cs->pdf_w) * weight;
             if (L.is_black()) continue;
@@ -320,7 +324,7 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
                         pdf_Le(scene.lights[size_t(li)], Ray{ray.o + ray.d, -ray.d}, -ray.d, pos, dir);
                         const float direct_a = pick * pdf_Li(scene.lights[size_t(li)], ray.o, ray.d, {}, {});
                         const float emission_w = pick * pos * dir;
-                        w = 1 / (1 + mis(direct_a) * m.dvcm + mis(emission_w) * m.dvc);
+                        w = 1 / (1 + mul(mis(direct_a), m.dvcm) + mul(mis(emission_w), m.dvc));
                     }
                     L += beta * Le * w;
                 } else if (specular_path) {
@@ -350,7 +354,7 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
                     float pos = 0, dir = 0;
                     pdf_Le(light, Ray{hit.p, wo}, hit.ng, pos, dir);
                     const float direct_a = pick * pos, emission_w = pick * pos * dir;
-                    const float w = 1 / (1 + mis(direct_a) * m.dvcm + mis(emission_w) * m.dvc);
+                    const float w = 1 / (1 + mul(mis(direct_a), m.dvcm) + mul(mis(emission_w), m.dvc));
                     L += beta * Le * w;
                 }
             }
@@ -373,8 +377,8 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
                         const float rev_pdf = bsdf.pdf(ls.wi, wo, Transport::Importance) * cont;
                         const float w_light = d.delta ? 0.0f : mis(dir_pdf / (pick * d.direct_w));
                         const float w_camera = d.direct_w > 0
-                            ? mis(d.emission_w * abs_cos(bsdf, ls.wi) / (d.direct_w * d.cos_light)) *
-                                  (mis_vm + m.dvcm + m.dvc * mis(rev_pdf))
+                            ? mul(mis(d.emission_w * abs_cos(bsdf, ls.wi) / (d.direct_w * d.cos_light)),
+                                  mis_vm + m.dvcm + mul(m.dvc, mis(rev_pdf)))
                             : 0.0f;
                         const float w = 1 / (w_light + 1 + w_camera);
                         const Spectrum c = beta * f * ls.radiance * (w / (ls.pdf_w * pick));
@@ -402,8 +406,8 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
                     const float cam_rev = bsdf.pdf(d, wo, Transport::Importance) * cont;
                     const float light_dir_a = v->bsdf.pdf(v->wo, -d, Transport::Importance) * v->cont * abs_cos(bsdf, d) / dist2;
                     const float light_rev = v->bsdf.pdf(-d, v->wo, Transport::Radiance) * v->cont;
-                    const float w_light = mis(cam_dir_a) * (mis_vm + v->mis.dvcm + v->mis.dvc * mis(light_rev));
-                    const float w_camera = mis(light_dir_a) * (mis_vm + m.dvcm + m.dvc * mis(cam_rev));
+                    const float w_light = mul(mis(cam_dir_a), mis_vm + v->mis.dvcm + mul(v->mis.dvc, mis(light_rev)));
+                    const float w_camera = mul(mis(light_dir_a), mis_vm + m.dvcm + mul(m.dvc, mis(cam_rev)));
                     const float w = 1 / (w_light + 1 + w_camera);
                     const Spectrum c = beta * fc * fl * v->beta * (w / dist2);
                     if (c.is_black()) continue;
@@ -428,8 +432,8 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
                     if (f.is_black()) return;
                     const float cam_dir = bsdf.pdf(wo, wi, Transport::Radiance) * cont;
                     const float cam_rev = bsdf.pdf(wi, wo, Transport::Importance) * v.cont;
-                    const float w_light = v.mis.dvcm * mis_vc + v.mis.dvm * mis(cam_dir);
-                    const float w_camera = m.dvcm * mis_vc + m.dvm * mis(cam_rev);
+                    const float w_light = mul(v.mis.dvcm, mis_vc) + mul(v.mis.dvm, mis(cam_dir));
+                    const float w_camera = mul(m.dvcm, mis_vc) + mul(m.dvm, mis(cam_rev));
                     sum += f * v.beta / (w_light + 1 + w_camera);
                 });
                 L += beta * sum * (st.vm_normalization * test_hooks.merge_scale);
@@ -444,14 +448,14 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
         const float cos_out = abs_cos(bsdf, bs->wi);
         if (bs->is_delta) {
             m.dvcm = 0;
-            m.dvc *= mis(cos_out);
-            m.dvm *= mis(cos_out);
+            m.dvc = mul(m.dvc, mis(cos_out));
+            m.dvm = mul(m.dvm, mis(cos_out));
         } else {
             const float pdf = bs->pdf * cont;
             const float rev = bsdf.pdf(bs->wi, wo, Transport::Importance) * cont;
             const float g = mis(cos_out / pdf);
-            const float dvc = g * (m.dvc * mis(rev) + m.dvcm + (drop_vm ? 0.0f : mis_vm));
-            const float dvm = g * (m.dvm * mis(rev) + m.dvcm * mis_vc + 1);
+            const float dvc = mul(g, mul(m.dvc, mis(rev)) + m.dvcm + (drop_vm ? 0.0f : mis_vm));
+            const float dvm = mul(g, mul(m.dvm, mis(rev)) + mul(m.dvcm, mis_vc) + 1);
             m = {mis(1 / pdf), dvc, dvm};
         }
         specular_path = specular_path && bs->is_delta;
