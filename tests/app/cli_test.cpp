@@ -475,6 +475,12 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           photons           int    default 0      in [0, 1073741824] light paths traced per iteration (0 = the image's pixel count)\n"
               "           radius            float  default 0      >= 0             initial gather radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
               "           alpha             float  default 0.6666667 in [0.001, 1]    fraction of new photons kept per iteration; radii shrink faster below 1\n"
+              "vpl      instant radiosity: virtual point lights on light paths, summed at each camera vertex (--spp: VPL sets)\n" + depth +
+              "           light_paths       int    default 1024   in [1, 67108864] light paths traced per pass; each leaves a VPL at every non-delta hit\n"
+              "           clamp             float  default 0      >= 0             bound on the geometry term cos cos / d^2 of a connection (0 = none; biased without compensate)\n"
+              "           compensate        bool   default false  true or false    add back what the clamp removes by path-traced bias compensation\n"
+              "           direct            enum   default \"nee\"  one of nee, vpl, points direct light: light sampling, the light paths' origins as VPLs, or the lights as points\n"
+              "           light_points      int    default 256    in [1, 1048576]  points per pass that area and environment lights are split into (direct = points)\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"
