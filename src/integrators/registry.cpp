@@ -6,6 +6,7 @@
 #include "integrators/bdpt.h"
 #include "integrators/debug_views.h"
 #include "integrators/light_tracer.h"
+#include "integrators/many_lights/lightcuts.h"
 #include "integrators/many_lights/vpl.h"
 #include "integrators/path.h"
 #include "integrators/photon/photon_mapping.h"
@@ -39,6 +40,8 @@ const std::vector<IntegratorEntry>& integrator_table() {
         {"sppm", "stochastic progressive photon mapping (--spp: iterations)", make_sppm, SppmIntegrator::params, true},
         {"vpl", "instant radiosity: virtual point lights on light paths, summed at each camera vertex (--spp: VPL sets)",
          make<VplIntegrator>, VplIntegrator::params, true},
+        {"lightcuts", "lightcuts: a light tree over VPLs and light points, refined per receiver (--spp: VPL sets)",
+         make<LightcutsIntegrator>, LightcutsIntegrator::params, true},
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},
