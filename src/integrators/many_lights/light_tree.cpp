@@ -65,59 +65,113 @@ float box_distance_squared(const Bounds3f& box, const Vec3f& p) {
     return d2;
 }
 
+/// A cluster as the split search sees it: box, cone (spread < 0: empty) and scalar intensity.
+struct ClusterShape {
+    Bounds3f box;
+    Vec3f axis{0, 0, 1};
+    float spread = -1;
+    float intensity = 0;
+    int count = 0;
+
+    void add(const LightTreeNode& n) {
+        box.extend(n.box);
+        if (spread < 0) axis = n.axis, spread = n.spread;
+        else merge_cones(axis, spread, n.axis, n.spread, axis, spread);
+        intensity += n.intensity.average();
+        ++count;
+    }
+    void add(const ClusterShape& c) {
+        if (c.count == 0) return;
+        box.extend(c.box);
+        if (spread < 0) axis = c.axis, spread = c.spread;
+        else merge_cones(axis, spread, c.axis, c.spread, axis, spread);
+        intensity += c.intensity;
+        count += c.count;
+    }
+    /// Walter et al.'s cluster metric: intensity times (diagonal^2 + c^2 (1 - cos spread)^2), the
+    /// growth of the error bounds a cluster brings.
+    float cost(float c2, bool directional) const {
+        const float o = 1 - std::cos(std::min(spread, pi));
+        const float size = directional || box.empty() ? 0.0f : length_squared(box.diagonal());
+        return intensity * (size + c2 * o * o);
+    }
+};
+
 struct Builder {
-    const Scene& scene;
     const VirtualLightSet& set;
     uint64_t key;
-    float orientation_scale;
+    float c2;  // squared weight of orientation against size in the split cost
     std::vector<LightTreeNode>& nodes;
     std::vector<uint32_t> items;
+    const std::vector<LightTreeNode>& leaves;  // by light index
     bool directional;
 
-    LightTreeNode leaf(uint32_t li) const {
-        LightTreeNode nd;
-        const VirtualLight& v = set.lights[li];
-        light_bound_terms(scene, set, v, nd.intensity, nd.axis, nd.spread, nd.clampable);
-        nd.rep_intensity = nd.intensity;
-        nd.rep = li;
-        if (!directional) nd.box = Bounds3f{v.p, v.p};
-        return nd;
-    }
-
-    /// The split keys of a light: its position, and its orientation scaled (omnidirectional: none).
+    /// The split keys of a light: its position, and its normal (omnidirectional lights: none).
     void keys(uint32_t li, float out[6]) const {
         const VirtualLight& v = set.lights[li];
         Vec3f n(0);
         if (v.kind == VirtualLightKind::Directional) n = v.n;
-        else if (v.kind != VirtualLightKind::Point && !v.two_sided) n = v.n * orientation_scale;
+        else if (v.kind != VirtualLightKind::Point && !v.two_sided) n = v.n;
         const Vec3f p = directional ? Vec3f(0) : v.p;
         out[0] = p.x, out[1] = p.y, out[2] = p.z, out[3] = n.x, out[4] = n.y, out[5] = n.z;
     }
 
-    int32_t build(size_t begin, size_t end) {
-        const int32_t index = int32_t(nodes.size());
-        nodes.emplace_back();
-        if (end - begin == 1) {
-            nodes[size_t(index)] = leaf(items[begin]);
-            return index;
-        }
+    /// Splits [begin, end) where the summed cost of the two halves is least, among 12 bins along
+    /// each of the three axes of position and of orientation; at the median of the first key that
+    /// varies when no bin split separates anything.
+    size_t split(size_t begin, size_t end) {
+        constexpr int bins = 12;
         float lo[6], hi[6], k[6];
         for (int d = 0; d < 6; ++d) lo[d] = infinity, hi[d] = -infinity;
         for (size_t i = begin; i < end; ++i) {
             keys(items[i], k);
             for (int d = 0; d < 6; ++d) lo[d] = std::min(lo[d], k[d]), hi[d] = std::max(hi[d], k[d]);
         }
-        int dim = 0;
-        for (int d = 1; d < 6; ++d)
-            if (hi[d] - lo[d] > hi[dim] - lo[dim]) dim = d;
-        const size_t mid = begin + (end - begin) / 2;
-        std::nth_element(items.begin() + std::ptrdiff_t(begin), items.begin() + std::ptrdiff_t(mid),
-                         items.begin() + std::ptrdiff_t(end), [&](uint32_t a, uint32_t b) {
-                             float ka[6], kb[6];
-                             keys(a, ka);
-                             keys(b, kb);
-                             return ka[dim] < kb[dim] || (ka[dim] == kb[dim] && a < b);
-                         });
+        float best = infinity;
+        int best_dim = -1, best_bin = -1;
+        for (int d = 0; d < 6; ++d) {
+            if (!(hi[d] > lo[d])) continue;
+            ClusterShape bin[bins];
+            const float scale = float(bins) / (hi[d] - lo[d]);
+            for (size_t i = begin; i < end; ++i) {
+                keys(items[i], k);
+                bin[std::min(bins - 1, int((k[d] - lo[d]) * scale))].add(leaves[items[i]]);
+            }
+            ClusterShape right[bins];
+            for (int b = bins - 1; b > 0; --b) {
+                right[b - 1] = right[b];
+                right[b - 1].add(bin[b]);
+            }
+            ClusterShape left;
+            for (int b = 0; b < bins - 1; ++b) {
+                left.add(bin[b]);
+                if (left.count == 0 || right[b].count == 0) continue;
+                const float c = left.cost(c2, directional) + right[b].cost(c2, directional);
+                if (c < best) best = c, best_dim = d, best_bin = b;
+            }
+        }
+        if (best_dim < 0) {
+            // Every key the same in every light: any split will do.
+            return begin + (end - begin) / 2;
+        }
+        const float scale = float(bins) / (hi[best_dim] - lo[best_dim]);
+        const auto mid = std::stable_partition(items.begin() + std::ptrdiff_t(begin), items.begin() + std::ptrdiff_t(end),
+                                               [&](uint32_t li) {
+                                                   float kk[6];
+                                                   keys(li, kk);
+                                                   return std::min(bins - 1, int((kk[best_dim] - lo[best_dim]) * scale)) <= best_bin;
+                                               });
+        return size_t(mid - items.begin());
+    }
+
+    int32_t build(size_t begin, size_t end) {
+        const int32_t index = int32_t(nodes.size());
+        nodes.emplace_back();
+        if (end - begin == 1) {
+            nodes[size_t(index)] = leaves[items[begin]];
+            return index;
+        }
+        const size_t mid = split(begin, end);
         const int32_t l = build(begin, mid);
         const int32_t r = build(mid, end);
         const LightTreeNode& a = nodes[size_t(l)];
@@ -188,17 +242,29 @@ void build_light_tree(const Scene& scene, const VirtualLightSet& set, size_t cou
     out.positional_root = out.directional_root = -1;
     out.count = count;
     Bounds3f all;
-    for (size_t i = 0; i < count; ++i)
-        if (set.lights[i].kind != VirtualLightKind::Directional) all.extend(Bounds3f{set.lights[i].p, set.lights[i].p});
-    const float scale = all.empty() ? 1.0f : 0.125f * length(all.diagonal());
+    std::vector<LightTreeNode> leaves(count);
+    for (size_t i = 0; i < count; ++i) {
+        const VirtualLight& v = set.lights[i];
+        LightTreeNode& nd = leaves[i];
+        light_bound_terms(scene, set, v, nd.intensity, nd.axis, nd.spread, nd.clampable);
+        nd.rep_intensity = nd.intensity;
+        nd.rep = uint32_t(i);
+        if (v.kind != VirtualLightKind::Directional) {
+            nd.box = Bounds3f{v.p, v.p};
+            all.extend(v.p);
+        }
+    }
+    // Orientation weighs as much as the diagonal of all the lights (Walter et al. 2005's c).
+    const float size = all.empty() ? 1.0f : length(all.diagonal());
     out.nodes.reserve(2 * count);
     for (int pass = 0; pass < 2; ++pass) {
-        Builder b{scene, set, hash_combine(key, uint64_t(pass)), scale, out.nodes, {}, pass == 1};
+        const bool directional = pass == 1;
+        Builder b{set, hash_combine(key, uint64_t(pass)), directional ? 1.0f : sqr(size), out.nodes, {}, leaves, directional};
         for (size_t i = 0; i < count; ++i)
-            if ((set.lights[i].kind == VirtualLightKind::Directional) == b.directional) b.items.push_back(uint32_t(i));
+            if ((set.lights[i].kind == VirtualLightKind::Directional) == directional) b.items.push_back(uint32_t(i));
         if (b.items.empty()) continue;
         const int32_t root = b.build(0, b.items.size());
-        (pass == 0 ? out.positional_root : out.directional_root) = root;
+        (directional ? out.directional_root : out.positional_root) = root;
     }
 }
 

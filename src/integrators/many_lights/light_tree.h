@@ -31,9 +31,10 @@ struct LightTree {
     size_t count = 0;
 };
 
-/// Builds the tree top-down: each cluster splits at the median of its widest dimension among
-/// position and orientation (the normal scaled by an eighth of the set's diagonal), and its
-/// representative is one of its children's, chosen with probability proportional to their
+/// Builds the tree top-down: each cluster splits where the two halves' summed cost, intensity
+/// times (diagonal^2 + c^2 (1 - cos spread)^2) with c the diagonal of all the lights (Walter et
+/// al.'s cluster metric), is least among 12 bins along each axis of position and of orientation;
+/// its representative is one of its children's, chosen with probability proportional to their
 /// intensities by numbers keyed by `key` (so the image stays deterministic).
 void build_light_tree(const Scene& scene, const VirtualLightSet& set, size_t count, uint64_t key, LightTree& out);
 

@@ -74,6 +74,8 @@ void LightcutsIntegrator::add_stats(RenderResult& result, const GatherCounters& 
     trees_.clear();
     result.extra_stats.emplace_back("mean_cut_size",
                                     total.receivers ? double(total.cut_nodes) / double(total.receivers) : 0.0);
+    result.extra_stats.emplace_back("cuts_at_max_cut",
+                                    total.receivers ? double(total.full_cuts) / double(total.receivers) : 0.0);
     result.extra_stats.emplace_back("light_tree_build_ms", build_ms_);
     build_ms_ = 0;
 }
@@ -136,6 +138,7 @@ Spectrum LightcutsIntegrator::gather(const Scene& scene, const VirtualLightSet& 
     Spectrum sum = exact;
     for (const CutEntry& e : heap) sum += e.estimate;
     gc.cut_nodes += uint64_t(cut);
+    if (cut >= max_cut_ && !heap.empty() && heap.front().bound > threshold_ * total.average()) ++gc.full_cuts;
     return sum;
 }
 

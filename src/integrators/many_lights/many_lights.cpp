@@ -74,6 +74,7 @@ RenderResult ManyLightsIntegrator::render(const Scene& scene, const RenderOption
         total.receivers += c.receivers;
         total.shadow_rays += c.shadow_rays;
         total.cut_nodes += c.cut_nodes;
+        total.full_cuts += c.full_cuts;
     }
     const double pixels = double(std::max<size_t>(r.image.pixels.size(), 1));
     const double passes = double(std::max(st.passes, 1));

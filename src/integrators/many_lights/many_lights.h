@@ -21,6 +21,7 @@ struct alignas(64) GatherCounters {
     uint64_t receivers = 0;    // points that summed the light set
     uint64_t shadow_rays = 0;  // shadow rays toward virtual lights (light sampling not included)
     uint64_t cut_nodes = 0;    // lightcuts: clusters in the final cuts
+    uint64_t full_cuts = 0;    // lightcuts: cuts that stopped at max_cut
 };
 
 class ManyLightsIntegrator : public CameraPathIntegrator {
