@@ -100,7 +100,7 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
     d.width = 1024;
     d.height = 1024;  // one pass of BDPT takes seconds here
     scene.scene->camera = Camera(d);
-    for (const char* name : {"bdpt", "path", "light", "sppm", "photon"}) {
+    for (const char* name : {"bdpt", "path", "light", "sppm", "photon", "vpl", "lightcuts"}) {
         auto integ = make_integrator(name);
         std::atomic<bool> cancel{false};
         RenderOptions opt = options_for(scene);
