@@ -483,6 +483,20 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "bpm      bidirectional photon mapping: merging at every camera vertex, with MIS (--spp: iterations)\n" + depth +
               "           radius            float  default 0      >= 0             initial merging radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
               "           alpha             float  default 0.75   in [0.001, 1]    radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed\n"
+              "vpl      instant radiosity: virtual point lights on light paths, summed at each camera vertex (--spp: VPL sets)\n" + depth +
+              "           light_paths       int    default 1024   in [1, 67108864] light paths traced per pass; each leaves a VPL at every non-delta hit\n"
+              "           clamp             float  default 0      >= 0             bound on the geometry term cos cos / d^2 of a connection (0 = none; biased without compensate)\n"
+              "           compensate        bool   default false  true or false    add back what the clamp removes by path-traced bias compensation\n"
+              "           direct            enum   default \"nee\"  one of nee, vpl, points direct light: light sampling, the light paths' origins as VPLs, or the lights as points\n"
+              "           light_points      int    default 256    in [1, 1048576]  points per pass that area and environment lights are split into (direct = points)\n"
+              "lightcuts lightcuts: a light tree over VPLs and light points, refined per receiver (--spp: VPL sets)\n" + depth +
+              "           light_paths       int    default 4096   in [1, 67108864] light paths traced per pass; each leaves a VPL at every non-delta hit\n"
+              "           clamp             float  default 0      >= 0             bound on the geometry term cos cos / d^2 of a connection (0 = none; biased without compensate)\n"
+              "           compensate        bool   default false  true or false    add back what the clamp removes by path-traced bias compensation\n"
+              "           direct            enum   default \"points\" one of nee, vpl, points direct light: light sampling, the light paths' origins as VPLs, or the lights as points\n"
+              "           light_points      int    default 256    in [1, 1048576]  points per pass that area and environment lights are split into (direct = points)\n"
+              "           threshold         float  default 0.02   in [0, 1]        largest error bound of a cluster in a cut, relative to the cut's estimate\n"
+              "           max_cut           int    default 1000   in [1, 1048576]  most clusters in a cut\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"
