@@ -122,14 +122,23 @@ def grid_means(lum, n):
     return [[mean(lum, w * i // n, h * j // n, w * (i + 1) // n, h * (j + 1) // n) for i in range(n)] for j in range(n)]
 
 
-def rel_mse(rows, ref_rows, eps=0.01):
-    """mean over pixels and channels of (x - ref)^2 / (ref^2 + eps)."""
-    total, count = 0.0, 0
+def pixel_rel_errors(rows, ref_rows, eps=0.01):
+    """per pixel, the mean over its channels of (x - ref)^2 / (ref^2 + eps)."""
+    out = []
     for r, q in zip(rows, ref_rows):
-        for x, y in zip(r, q):
-            total += (x - y) * (x - y) / (y * y + eps)
-        count += len(r)
-    return total / count
+        for i in range(0, len(r), 3):
+            out.append(sum((r[i + c] - q[i + c]) ** 2 / (q[i + c] * q[i + c] + eps) for c in range(3)) / 3)
+    return out
+
+
+def rel_mse(rows, ref_rows, eps=0.01, trim=0.0):
+    """mean over pixels and channels of (x - ref)^2 / (ref^2 + eps); trim > 0 leaves out that
+    fraction of the pixels with the largest errors (isolated fireflies) first."""
+    errs = pixel_rel_errors(rows, ref_rows, eps)
+    if trim > 0:
+        errs.sort()
+        errs = errs[:len(errs) - int(len(errs) * trim)]
+    return sum(errs) / len(errs)
 
 
 def main():
@@ -149,7 +158,8 @@ def main():
     print(f"B/A in a {a.grid}x{a.grid} grid (top row first; A's mean in brackets):")
     for j in range(a.grid):
         print("  " + "  ".join(f"{gb[j][i] / ga[j][i]:.3f} [{ga[j][i]:.3f}]" if ga[j][i] > 0 else "   -   " for i in range(a.grid)))
-    print(f"relative MSE of B against A: {rel_mse(rb, ra):.4g}")
+    print(f"relative MSE of B against A: {rel_mse(rb, ra):.4g} "
+          f"(without the worst 0.1 % of pixels: {rel_mse(rb, ra, trim=0.001):.4g})")
 
 
 if __name__ == "__main__":

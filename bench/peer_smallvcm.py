@@ -4,7 +4,7 @@ both renderers timed in the same run. Standard library only.
 
 Usage: bench/peer_smallvcm.py --smallvcm PATH [--build build] [--scenes sun,ceiling,point,background]
          [--algorithms pt=path,bpt=bdpt] [--iterations 16 | pt=32,bpt=8] [--threads 2] [--repeat 1]
-         [--reference] [--ref-spp 1024] [--ref-integrator bdpt] [--keep DIR]
+         [--reference] [--ref-spp 1024 | path=512,bdpt=128] [--ref-dir DIR] [--keep DIR]
 
 Scenes are bench/scenes/smallvcm-NAME.json, each the equivalent of one `smallvcm -s K` scene (see
 bench/scenes/README.md). An algorithm pair ALG=INTEGRATOR runs `smallvcm -s K -a ALG -i N` and
@@ -21,11 +21,14 @@ faster). SmallVCM always uses one thread per processor it may run on (it ignores
 when --threads is below the processors available, both renderers are pinned to the first
 --threads processors so that they get the same number.
 
---reference renders a long neumann reference per scene (--ref-integrator, bdpt by default, at
---ref-spp samples per pixel and another seed) and adds the relative MSE (epsilon 0.01, over pixels
-and channels) of both images against it at equal iterations, and eff = (relMSE x wall) of SmallVCM
-over that of neumann: > 1 means neumann reaches a given error sooner. The reference's own noise
-adds to both errors alike and pulls eff towards 1."""
+--reference renders a long reference per scene with each pair's neumann integrator (--ref-spp
+samples per pixel, another seed; the same estimator, so that paths neither renderer's path tracer
+finds, such as caustics from a point light, do not count as error) and adds the relative MSE
+(epsilon 0.01, over pixels and channels) of both images against it at equal iterations, and
+eff = (relMSE x wall) of SmallVCM over that of neumann: > 1 means neumann reaches a given error
+sooner. "eff trim" is the same without the worst 0.1 % of each image's pixels, so that one firefly
+does not decide it. The reference's own noise adds to both errors alike and pulls eff towards 1.
+References are kept in --ref-dir (default: the image folder) and reused when they exist."""
 import argparse, json, os, re, shutil, subprocess, sys, tempfile, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -83,6 +86,23 @@ def run_neumann(exe, scene, integrator, spp, threads, preexec, out, seed=None):
     return wall, st["seconds"], cmd
 
 
+def per_key(text, keys, option):
+    """'N' for every key, or 'KEY=N,KEY=N'."""
+    try:
+        if "=" not in text:
+            return {k: int(text) for k in keys}
+        out = {}
+        for item in text.split(","):
+            k, v = item.split("=", 1)
+            out[k.strip()] = int(v)
+        for k in keys:
+            if out.get(k, 0) < 1:
+                raise ValueError(f"no positive count for '{k}'")
+        return out
+    except ValueError as e:
+        sys.exit(f"{option} {text}: {e}")
+
+
 def fmt(x, spec):
     return "-" if x is None else format(x, spec)
 
@@ -100,8 +120,8 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--repeat", type=int, default=1, help="runs of each renderer, alternating; the fastest counts")
     ap.add_argument("--reference", action="store_true", help="also relative MSE against a long neumann bdpt render")
-    ap.add_argument("--ref-spp", type=int, default=1024)
-    ap.add_argument("--ref-integrator", default="bdpt")
+    ap.add_argument("--ref-spp", default="1024", help="N for every integrator, or INTEGRATOR=N,...")
+    ap.add_argument("--ref-dir", default=None, help="folder for the references; existing ones are reused")
     ap.add_argument("--keep", default=None, help="folder to keep the images in (default: a temporary one)")
     a = ap.parse_args()
 
@@ -135,19 +155,8 @@ def main():
         pairs.append((alg, integ))
     if not pairs:
         sys.exit("no algorithm pair left to run")
-    iterations = {}
-    try:
-        if "=" in a.iterations:
-            for item in a.iterations.split(","):
-                k, v = item.split("=", 1)
-                iterations[k.strip()] = int(v)
-        else:
-            iterations = {alg: int(a.iterations) for alg, _ in pairs}
-        for alg, _ in pairs:
-            if iterations.get(alg, 0) < 1:
-                raise ValueError(f"no positive iteration count for '{alg}'")
-    except ValueError as e:
-        sys.exit(f"--iterations {a.iterations}: {e}")
+    iterations = per_key(a.iterations, [alg for alg, _ in pairs], "--iterations")
+    ref_spp = per_key(a.ref_spp, [integ for _, integ in pairs], "--ref-spp") if a.reference else {}
 
     preexec, ncpu = pinning(a.threads)
     work = a.keep or tempfile.mkdtemp(prefix="peer_smallvcm.")
@@ -159,17 +168,23 @@ def main():
 
     refs = {}
     if a.reference:
+        ref_dir = a.ref_dir or work
+        os.makedirs(ref_dir, exist_ok=True)
         for s in scenes:
-            out = os.path.join(work, f"ref_{s}.pfm")
-            wall, _, cmd = run_neumann(exe, os.path.join(SCENE_DIR, f"smallvcm-{s}.json"), a.ref_integrator, a.ref_spp,
-                                       a.threads, preexec, out, seed=987654321)
-            print(f"reference {s}: {' '.join(cmd)} ({wall:.1f} s)")
-            refs[s] = hdr_images.read_image(out)[2]
+            for integ in sorted({integ for _, integ in pairs}):
+                out = os.path.join(ref_dir, f"ref_{s}_{integ}_{ref_spp[integ]}spp.pfm")
+                if os.path.exists(out):
+                    print(f"reference {s} {integ}: reusing {out}")
+                else:
+                    wall, _, cmd = run_neumann(exe, os.path.join(SCENE_DIR, f"smallvcm-{s}.json"), integ,
+                                               ref_spp[integ], a.threads, preexec, out, seed=987654321)
+                    print(f"reference {s} {integ}: {' '.join(cmd)} ({wall:.1f} s)")
+                refs[s, integ] = hdr_images.read_image(out)[2]
 
     head = (f"{'scene':<11} {'algorithm':<12} {'iter':>5} {'svcm s':>8} {'neumann s':>9} {'ratio':>6} "
             f"{'svcm it/s':>9} {'nm it/s':>8} {'svcm cpu s':>10} {'nm render s':>11}")
     if a.reference:
-        head += f" {'svcm relMSE':>11} {'nm relMSE':>10} {'eff':>6}"
+        head += f" {'svcm relMSE':>11} {'nm relMSE':>10} {'eff':>6} {'eff trim':>8}"
     rows = []
     for s in scenes:
         scene = os.path.join(SCENE_DIR, f"smallvcm-{s}.json")
@@ -189,10 +204,12 @@ def main():
                    f"{sv_wall / nm_wall:>6.2f} {n / sv_wall:>9.2f} {n / nm_wall:>8.2f} "
                    f"{fmt(sv_cpu, '>10.2f')} {nm_render:>11.2f}")
             if a.reference:
-                ref = refs[s]
-                e_sv = hdr_images.rel_mse(hdr_images.read_image(sv_out)[2], ref)
-                e_nm = hdr_images.rel_mse(hdr_images.read_image(nm_out)[2], ref)
-                row += f" {e_sv:>11.4g} {e_nm:>10.4g} {(e_sv * sv_wall) / (e_nm * nm_wall):>6.2f}"
+                ref = refs[s, integ]
+                im_sv, im_nm = hdr_images.read_image(sv_out)[2], hdr_images.read_image(nm_out)[2]
+                e_sv, e_nm = hdr_images.rel_mse(im_sv, ref), hdr_images.rel_mse(im_nm, ref)
+                t_sv, t_nm = hdr_images.rel_mse(im_sv, ref, trim=0.001), hdr_images.rel_mse(im_nm, ref, trim=0.001)
+                row += (f" {e_sv:>11.4g} {e_nm:>10.4g} {(e_sv * sv_wall) / (e_nm * nm_wall):>6.2f}"
+                        f" {(t_sv * sv_wall) / (t_nm * nm_wall):>8.2f}")
             rows.append(row)
     print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
     print()
