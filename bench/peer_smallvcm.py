@@ -14,10 +14,12 @@ camera path, and for bpt one light path) per pixel, as one neumann sample per pi
 integrator is not in `neumann info --integrators` are skipped with a note.
 
 Times are wall clock around each whole process (loading, rendering and writing the image), so both
-include the same work. SmallVCM also prints its own render time, measured with clock(), which is
-processor time summed over its threads; it is shown as "svcm cpu s". neumann's render time from
---stats ("nm render s") excludes loading. ratio = SmallVCM wall / neumann wall (> 1: neumann is
-faster). SmallVCM always uses one thread per processor it may run on (it ignores OMP_NUM_THREADS);
+include the same work; ratio = SmallVCM wall / neumann wall (> 1: neumann is faster). "cpu s" is
+the processor time of each whole process (user + system, all threads) and "cpu ratio" their
+ratio: on a machine shared with other jobs it moves less than wall clock does. SmallVCM also
+prints its own render time, measured with clock() (processor time of its render loop, summed over
+threads): "svcm own s". neumann's render time from --stats ("nm render s") is wall clock without
+loading. With --repeat, the fastest of the runs counts, for wall and processor time separately. SmallVCM always uses one thread per processor it may run on (it ignores OMP_NUM_THREADS);
 when --threads is below the processors available, both renderers are pinned to the first
 --threads processors so that they get the same number.
 
@@ -25,11 +27,11 @@ when --threads is below the processors available, both renderers are pinned to t
 samples per pixel, another seed; the same estimator, so that paths neither renderer's path tracer
 finds, such as caustics from a point light, do not count as error) and adds the relative MSE
 (epsilon 0.01, over pixels and channels) of both images against it at equal iterations, and
-eff = (relMSE x wall) of SmallVCM over that of neumann: > 1 means neumann reaches a given error
-sooner. "eff trim" is the same without the worst 0.1 % of each image's pixels, so that one firefly
+eff = (relMSE x processor time) of SmallVCM over that of neumann: > 1 means neumann reaches a
+given error with less work. "eff trim" is the same without the worst 0.1 % of each image's pixels, so that one firefly
 does not decide it. The reference's own noise adds to both errors alike and pulls eff towards 1.
 References are kept in --ref-dir (default: the image folder) and reused when they exist."""
-import argparse, json, os, re, shutil, subprocess, sys, tempfile, time
+import argparse, json, os, re, resource, shutil, subprocess, sys, tempfile, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hdr_images  # noqa: E402
@@ -57,21 +59,27 @@ def pinning(threads):
     return (lambda: os.sched_setaffinity(0, keep)), len(cpus)
 
 
+def children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def timed(cmd, env=None, preexec=None):
-    t0 = time.perf_counter()
+    """(wall seconds, processor seconds of all its threads, stdout) of one run of cmd."""
+    c0, t0 = children_cpu(), time.perf_counter()
     p = subprocess.run(cmd, env=env, preexec_fn=preexec, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, children_cpu() - c0
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout}{p.stderr}")
-    return wall, p.stdout
+    return wall, cpu, p.stdout
 
 
 def run_smallvcm(exe, scene_id, alg, iterations, threads, preexec, out):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     cmd = [exe, "-s", str(scene_id), "-a", alg, "-i", str(iterations), "-o", out]
-    wall, stdout = timed(cmd, env, preexec)
+    wall, cpu, stdout = timed(cmd, env, preexec)
     m = re.search(r"done in ([0-9.]+) s", stdout)
-    return wall, (float(m.group(1)) if m else None), cmd
+    return wall, cpu, (float(m.group(1)) if m else None), cmd
 
 
 def run_neumann(exe, scene, integrator, spp, threads, preexec, out, seed=None):
@@ -80,10 +88,10 @@ def run_neumann(exe, scene, integrator, spp, threads, preexec, out, seed=None):
            "-o", out, "--stats", stats, "--quiet"]
     if seed is not None:
         cmd += ["--seed", str(seed)]
-    wall, _ = timed(cmd, None, preexec)
+    wall, cpu, _ = timed(cmd, None, preexec)
     with open(stats) as f:
         st = json.load(f)
-    return wall, st["seconds"], cmd
+    return wall, cpu, st["seconds"], cmd
 
 
 def per_key(text, keys, option):
@@ -176,13 +184,14 @@ def main():
                 if os.path.exists(out):
                     print(f"reference {s} {integ}: reusing {out}")
                 else:
-                    wall, _, cmd = run_neumann(exe, os.path.join(SCENE_DIR, f"smallvcm-{s}.json"), integ,
+                    wall, _, _, cmd = run_neumann(exe, os.path.join(SCENE_DIR, f"smallvcm-{s}.json"), integ,
                                                ref_spp[integ], a.threads, preexec, out, seed=987654321)
                     print(f"reference {s} {integ}: {' '.join(cmd)} ({wall:.1f} s)")
                 refs[s, integ] = hdr_images.read_image(out)[2]
 
     head = (f"{'scene':<11} {'algorithm':<12} {'iter':>5} {'svcm s':>8} {'neumann s':>9} {'ratio':>6} "
-            f"{'svcm it/s':>9} {'nm it/s':>8} {'svcm cpu s':>10} {'nm render s':>11}")
+            f"{'svcm it/s':>9} {'nm it/s':>8} {'svcm cpu s':>10} {'nm cpu s':>8} {'cpu ratio':>9} "
+            f"{'svcm own s':>10} {'nm render s':>11}")
     if a.reference:
         head += f" {'svcm relMSE':>11} {'nm relMSE':>10} {'eff':>6} {'eff trim':>8}"
     rows = []
@@ -196,20 +205,21 @@ def main():
             for _ in range(a.repeat):
                 sv.append(run_smallvcm(svcm, SCENES[s], alg, n, a.threads, preexec, sv_out))
                 nm.append(run_neumann(exe, scene, integ, n, a.threads, preexec, nm_out))
-            sv_wall, sv_cpu, sv_cmd = min(sv, key=lambda r: r[0])
-            nm_wall, nm_render, nm_cmd = min(nm, key=lambda r: r[0])
+            sv_wall, _, sv_own, sv_cmd = min(sv, key=lambda r: r[0])
+            nm_wall, _, nm_render, nm_cmd = min(nm, key=lambda r: r[0])
+            sv_cpu, nm_cpu = min(r[1] for r in sv), min(r[1] for r in nm)
             print("  " + " ".join(sv_cmd))
             print("  " + " ".join(nm_cmd))
             row = (f"{s:<11} {alg + '/' + integ:<12} {n:>5} {sv_wall:>8.2f} {nm_wall:>9.2f} "
                    f"{sv_wall / nm_wall:>6.2f} {n / sv_wall:>9.2f} {n / nm_wall:>8.2f} "
-                   f"{fmt(sv_cpu, '>10.2f')} {nm_render:>11.2f}")
+                   f"{sv_cpu:>10.2f} {nm_cpu:>8.2f} {sv_cpu / nm_cpu:>9.2f} {fmt(sv_own, '>10.2f')} {nm_render:>11.2f}")
             if a.reference:
                 ref = refs[s, integ]
                 im_sv, im_nm = hdr_images.read_image(sv_out)[2], hdr_images.read_image(nm_out)[2]
                 e_sv, e_nm = hdr_images.rel_mse(im_sv, ref), hdr_images.rel_mse(im_nm, ref)
                 t_sv, t_nm = hdr_images.rel_mse(im_sv, ref, trim=0.001), hdr_images.rel_mse(im_nm, ref, trim=0.001)
-                row += (f" {e_sv:>11.4g} {e_nm:>10.4g} {(e_sv * sv_wall) / (e_nm * nm_wall):>6.2f}"
-                        f" {(t_sv * sv_wall) / (t_nm * nm_wall):>8.2f}")
+                row += (f" {e_sv:>11.4g} {e_nm:>10.4g} {(e_sv * sv_cpu) / (e_nm * nm_cpu):>6.2f}"
+                        f" {(t_sv * sv_cpu) / (t_nm * nm_cpu):>8.2f}")
             rows.append(row)
     print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
     print()
