@@ -19,17 +19,18 @@ the processor time of each whole process (user + system, all threads) and "cpu r
 ratio: on a machine shared with other jobs it moves less than wall clock does. SmallVCM also
 prints its own render time, measured with clock() (processor time of its render loop, summed over
 threads): "svcm own s". neumann's render time from --stats ("nm render s") is wall clock without
-loading. With --repeat, the fastest of the runs counts, for wall and processor time separately. SmallVCM always uses one thread per processor it may run on (it ignores OMP_NUM_THREADS);
-when --threads is below the processors available, both renderers are pinned to the first
---threads processors so that they get the same number.
+loading. With --repeat, the fastest of the runs counts, for wall and processor time separately.
+SmallVCM always uses one thread per processor it may run on (it ignores OMP_NUM_THREADS); when
+--threads is below the processors available, both renderers are pinned to the first --threads
+processors so that they get the same number.
 
 --reference renders a long reference per scene with each pair's neumann integrator (--ref-spp
 samples per pixel, another seed; the same estimator, so that paths neither renderer's path tracer
 finds, such as caustics from a point light, do not count as error) and adds the relative MSE
 (epsilon 0.01, over pixels and channels) of both images against it at equal iterations, and
 eff = (relMSE x processor time) of SmallVCM over that of neumann: > 1 means neumann reaches a
-given error with less work. "eff trim" is the same without the worst 0.1 % of each image's pixels, so that one firefly
-does not decide it. The reference's own noise adds to both errors alike and pulls eff towards 1.
+given error with less work. "eff trim" is the same without the worst 0.1 % of each image's pixels,
+so that one firefly does not decide it. The reference's own noise adds to both errors alike and pulls eff towards 1.
 References are kept in --ref-dir (default: the image folder) and reused when they exist."""
 import argparse, json, os, re, resource, shutil, subprocess, sys, tempfile, time
 
