@@ -42,4 +42,23 @@ inline bool usable(const LightSample& ls) { return ls.pdf_w > 0 && !ls.radiance.
     L += beta * f * ls.radiance * (w / light_pdf);
 }
 
+/// f L / p for one light sample at `hit` (outgoing direction wo), shadowed, without MIS: for
+/// vertices whose path does not go on by BSDF sampling (SPPM's visible point, photon mapping's and
+/// the many-light methods' first diffuse hit), where a light can only be found by sampling it.
+/// Counts the shadow ray. Not multiplied by the path throughput.
+inline Spectrum sampled_direct_light(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf, const Vec3f& wo,
+                                     float u_light, Vec2f u_pos, uint64_t& rays) {
+    if (scene.light_sampler.size() == 0) return {};
+    int light;
+    float pick;
+    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
+    if (!usable(ls)) return {};
+    const Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
+    if (f.is_black()) return {};
+    const Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
+    ++rays;
+    if (scene.occluded(shadow)) return {};
+    return f * ls.radiance / (ls.pdf_w * pick);
+}
+
 }  // namespace neumann

@@ -16,29 +16,6 @@ struct ManyLightsIntegrator::State {
     int passes = 0;
 };
 
-namespace {
-
-/// One light sample at x (a light chosen by power, a point on it), shadowed; no MIS: camera paths
-/// here never find emitters by BSDF sampling.
-Spectrum sampled_direct_light(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf, const Vec3f& wo,
-                              Sampler& sampler, uint64_t& rays) {
-    const float u_light = sampler.get_1d();
-    const Vec2f u_pos = sampler.get_2d();
-    if (scene.light_sampler.size() == 0) return {};
-    int light;
-    float pick;
-    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
-    if (!usable(ls)) return {};
-    const Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
-    if (f.is_black()) return {};
-    const Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
-    ++rays;
-    if (scene.occluded(shadow)) return {};
-    return f * ls.radiance / (ls.pdf_w * pick);
-}
-
-}  // namespace
-
 ParamSpec ManyLightsIntegrator::common_params(const std::string& default_direct, int default_paths) {
     return {int_param("light_paths", default_paths, 1, 1 << 26,
                       "light paths traced per pass; each leaves a VPL at every non-delta hit"),
@@ -120,7 +97,11 @@ Spectrum ManyLightsIntegrator::shade(const Scene& scene, const SurfaceHit& x, co
     State& st = *state_;
     GatherCounters& gc = st.counters[size_t(this_thread_index())];
     Spectrum S(0.0f);
-    if (direct_ == DirectLight::Nee) S += sampled_direct_light(scene, x, bx, wo, sampler, counters.rays);
+    if (direct_ == DirectLight::Nee) {
+        const float u_light = sampler.get_1d();
+        const Vec2f u_pos = sampler.get_2d();
+        S += sampled_direct_light(scene, x, bx, wo, u_light, u_pos, counters.rays);
+    }
     // A light with e events joined here makes a path of events_before + 1 + e scattering events.
     S += gather(scene, st.set, x, bx, wo, max_depth - events_before - 1, counters, gc);
     if (!compensate_ || !(clamp_ > 0)) return S;

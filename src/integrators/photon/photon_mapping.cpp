@@ -23,27 +23,6 @@ struct PhotonMappingIntegrator::Maps {
     double build_ms = 0;
 };
 
-namespace {
-
-Spectrum sampled_direct_light(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf, const Vec3f& wo,
-                              Sampler& sampler, uint64_t& rays) {
-    const float u_light = sampler.get_1d();
-    const Vec2f u_pos = sampler.get_2d();
-    if (scene.light_sampler.size() == 0) return {};
-    int light;
-    float pick;
-    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
-    if (!usable(ls)) return {};
-    const Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
-    if (f.is_black()) return {};
-    const Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
-    ++rays;
-    if (scene.occluded(shadow)) return {};
-    return f * ls.radiance / (ls.pdf_w * pick);
-}
-
-}  // namespace
-
 ParamSpec PhotonMappingIntegrator::params() {
     return {int_param("photons", 0, 0, 1 << 30, "light paths traced for the global map (0 = the image's pixel count)"),
             int_param("caustic_photons", 0, 0, 1 << 30, "light paths traced for the caustic map (0 = as many as photons)"),
@@ -165,7 +144,9 @@ Spectrum PhotonMappingIntegrator::Li(const Scene& scene, const Ray& camera_ray, 
             continue;
         }
         // The first non-delta hit x, after `depth` delta bounces.
-        L += beta * sampled_direct_light(scene, hit, bsdf, wo, sampler, counters.rays);
+        const float u_light = sampler.get_1d();
+        const Vec2f u_pos = sampler.get_2d();
+        L += beta * sampled_direct_light(scene, hit, bsdf, wo, u_light, u_pos, counters.rays);
         const int left = max_depth - depth - 1;  // bounces a photon may have had to end here
         if (gather_rays_ == 0) {
             L += beta * estimate_radiance(m.global, knn_, k_, m.radius, kernel_, bsdf, hit.p, wo, 1, left);

@@ -30,21 +30,6 @@ struct PixelGather {
     uint32_t m = 0;   // photons found
 };
 
-/// Light sampling only (no MIS): the visible point does not continue its path, so a light can
-/// only be found by sampling it.
-Spectrum direct_light_at(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf, const Vec3f& wo,
-                         float u_light, Vec2f u_pos, uint64_t& rays) {
-    int light;
-    float pick;
-    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
-    if (!usable(ls)) return {};
-    const Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
-    if (f.is_black()) return {};
-    const Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
-    ++rays;
-    if (scene.occluded(shadow)) return {};
-    return f * ls.radiance / (ls.pdf_w * pick);
-}
 
 /// BSDFs without a diffuse part (rough conductors and dielectrics, Phong without kd): the camera
 /// path continues through them instead of gathering there.
@@ -198,8 +183,7 @@ Spectrum SppmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
             // bounces gathered within the pixel's radius.
             const float u_light = fixed_ ? direct_rng.get_1d() : sampler.get_1d();
             const Vec2f u_pos = fixed_ ? direct_rng.get_2d() : sampler.get_2d();
-            if (scene.light_sampler.size() > 0)
-                L += beta * direct_light_at(scene, hit, bsdf, wo, u_light, u_pos, ctx.counters.rays);
+            L += beta * sampled_direct_light(scene, hit, bsdf, wo, u_light, u_pos, ctx.counters.rays);
             const float r = st.at(x, y).radius;
             const float r2 = r * r;
             const int max_bounces = max_depth - depth - 1;
