@@ -48,7 +48,7 @@ neu_layer(neu_range_search DIRS range_search DEPS neu_core)
 neu_layer(neu_film DIRS film DEPS neu_core neu_io)
 neu_layer(neu_scene DIRS scene DEPS neu_accel neu_materials neu_lights)
 neu_layer(neu_scene_file DIRS scene_file DEPS neu_scene neu_io neu_samplers neu_film)
-neu_layer(neu_integrators DIRS integrators integrators/photon integrators/vcm integrators/many_lights DEPS neu_scene_file neu_range_search)
+neu_layer(neu_integrators DIRS integrators integrators/photon integrators/vcm integrators/many_lights integrators/mlt DEPS neu_scene_file neu_range_search)
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.
 file(GLOB NEU_AVX2_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_avx2.cpp)

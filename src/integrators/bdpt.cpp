@@ -10,6 +10,7 @@
 #include "film/io/image_io.h"
 #include "integrators/direct_light.h"
 #include "integrators/splat_recorder.h"
+#include "samplers/metropolis_sampler.h"
 #include "samplers/pss_sampler.h"
 
 namespace neumann {
@@ -160,6 +161,9 @@ template Spectrum connect_bdpt<RngStream>(const Scene&, std::span<const PathVert
                                          int, RngStream&, Vec2f&, float&, uint64_t&, const BdptTestHooks*, bool);
 template Spectrum connect_bdpt<PssSampler>(const Scene&, std::span<const PathVertex>, std::span<const PathVertex>, int,
                                           int, PssSampler&, Vec2f&, float&, uint64_t&, const BdptTestHooks*, bool);
+template Spectrum connect_bdpt<MetropolisStream>(const Scene&, std::span<const PathVertex>, std::span<const PathVertex>,
+                                                int, int, MetropolisStream&, Vec2f&, float&, uint64_t&,
+                                                const BdptTestHooks*, bool);
 
 // ---------------------------------------------------------------------------------------------
 // The integrator

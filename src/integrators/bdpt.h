@@ -34,7 +34,7 @@ std::vector<float> strategy_weights(const Scene& scene, std::span<const PathVert
 /// Unweighted contribution of strategy (s, t); weight receives its MIS weight and raster the film
 /// position for t = 1. Zero when the strategy does not apply or the connection is blocked.
 /// weighted = false skips the MIS computation (weight = 1). The lens and light points are drawn
-/// from `connection` (instantiated for RngStream and PssSampler).
+/// from `connection` (instantiated for RngStream, PssSampler and MetropolisStream).
 template <SampleStream Connection>
 Spectrum connect_bdpt(const Scene& scene, std::span<const PathVertex> light, std::span<const PathVertex> camera, int s,
                       int t, Connection& connection, Vec2f& raster, float& weight, uint64_t& rays, const BdptTestHooks* hooks = nullptr,

@@ -6,6 +6,7 @@
 #include "core/parallel.h"
 #include "film/film.h"
 #include "film/filter.h"
+#include "integrators/pass_planner.h"
 #include "integrators/pixel_layers.h"
 #include "integrators/splat_recorder.h"
 
@@ -51,9 +52,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     constexpr int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
     const int64_t tile_count = int64_t(tiles_x) * tiles_y;
-    const bool timed = options.time_budget_s > 0;
-    const int spp_target = options.spp > 0 ? options.spp : (timed ? (1 << 30) : 1);
-    const int sampler_spp = spp_target == (1 << 30) ? 1024 : spp_target;
+    PassPlanner planner(options, max_pass_samples());
+    const int sampler_spp = planner.unbounded() ? 1024 : planner.target();
 
     Film film(width, height);
     const LayerLayout layout = layer_layout(options.layers);
@@ -67,9 +67,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     std::vector<uint8_t> touched(static_cast<size_t>(tile_count), uint8_t(0));
     RenderResult result;
     int spp_done = 0;
-    int pass_spp = 1;
     int pass_index = 0;
-    double last_pass_s = 0;
 
     // Progress, also from inside long passes (a tile that finishes reports when a second has passed).
     std::mutex progress_mutex;
@@ -77,30 +75,15 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     std::string status;  // pass_status() after the last finished pass
     auto report = [&](double spp_progress) {
         if (!options.progress) return;
-        RenderProgress p;
-        p.elapsed_s = elapsed();
-        p.spp_done = spp_done;
-        p.samples_per_second = spp_progress * width * height / std::max(p.elapsed_s, 1e-9);
-        double f_spp = options.spp > 0 ? spp_progress / options.spp : 0;
-        double f_time = timed ? p.elapsed_s / options.time_budget_s : 0;
-        p.fraction = std::min(1.0, std::max(f_spp, f_time));
-        p.eta_s = p.fraction > 0 ? p.elapsed_s * (1 - p.fraction) / p.fraction : 0;
-        p.status = status;
+        const RenderProgress p = make_progress(options, elapsed(), spp_done, spp_progress, double(width) * height, status);
         last_report_s = p.elapsed_s;
         options.progress(p);
     };
 
-    while (spp_done < spp_target) {
+    for (;;) {
+        const int n = planner.next(spp_done, elapsed());
+        if (n == 0) break;
         if (cancelled()) { result.cancelled = true; break; }
-        int n = std::min({pass_spp, spp_target - spp_done, std::max(1, std::min(options.max_pass_spp, max_pass_samples()))});
-        if (timed && spp_done > 0) {
-            // Finish whole passes only: start this one when it is predicted to end inside the budget.
-            double per_sample = last_pass_s / double(std::max(1, pass_spp));
-            double left = options.time_budget_s - elapsed();
-            int affordable = int(left / std::max(per_sample, 1e-9));
-            if (affordable < 1) break;
-            n = std::min(n, affordable);
-        }
         const int first = spp_done;
         const auto pass_start = clock::now();
         const PassInfo pass{pass_index, first, n};
@@ -207,13 +190,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         end_pass(scene, options, pass);
         status = pass_status();
         ++pass_index;
-        last_pass_s = std::chrono::duration<double>(clock::now() - pass_start).count();
-        last_pass_s = std::max(last_pass_s, 1e-6);
+        planner.finished(n, std::chrono::duration<double>(clock::now() - pass_start).count());
         spp_done += n;
-        pass_spp = n;
-        // Grow passes towards ~0.5 s each: cheap in overhead, and the time budget stays accurate.
-        if (last_pass_s < 0.25) pass_spp = std::min(pass_spp * 2, 4096);
-        else if (last_pass_s > 1.0 && pass_spp > 1) pass_spp = std::max(1, pass_spp / 2);
         report(double(spp_done));
     }
 

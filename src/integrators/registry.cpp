@@ -6,6 +6,8 @@
 #include "integrators/bdpt.h"
 #include "integrators/debug_views.h"
 #include "integrators/light_tracer.h"
+#include "integrators/mlt/mmlt.h"
+#include "integrators/mlt/pssmlt.h"
 #include "integrators/many_lights/lightcuts.h"
 #include "integrators/many_lights/vpl.h"
 #include "integrators/path.h"
@@ -49,6 +51,10 @@ const std::vector<IntegratorEntry>& integrator_table() {
          make<VplIntegrator>, VplIntegrator::params, true},
         {"lightcuts", "lightcuts: a light tree over VPLs and light points, refined per receiver (--spp: VPL sets)",
          make<LightcutsIntegrator>, LightcutsIntegrator::params, true},
+        {"pssmlt", "primary sample space MLT over BDPT: Markov chains of whole BDPT samples (--spp: mutations per pixel)",
+         make<PssmltIntegrator>, PssmltIntegrator::params, true},
+        {"mmlt", "multiplexed MLT: chains per path length that also choose the BDPT strategy (--spp: mutations per pixel)",
+         make<MmltIntegrator>, MmltIntegrator::params, true},
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},

@@ -2,6 +2,7 @@
 // pbrt-v3 16.3.2). Equation numbers refer to docs/bdpt.md.
 #include "integrators/subpath.h"
 
+#include "samplers/metropolis_sampler.h"
 #include "samplers/pss_sampler.h"
 #include "samplers/sampler.h"
 
@@ -174,6 +175,7 @@ int generate_light_subpath(const Scene& scene, Stream& sampler, int max_vertices
 NEU_SUBPATH_FOR(Sampler)
 NEU_SUBPATH_FOR(RngStream)
 NEU_SUBPATH_FOR(PssSampler)
+NEU_SUBPATH_FOR(MetropolisStream)
 #undef NEU_SUBPATH_FOR
 
 }  // namespace neumann

@@ -16,7 +16,7 @@ struct SubpathTestHooks {
 /// Walks from `ray` (the direction sampled with solid-angle density pdf_w at path[-1]) and appends
 /// up to max_vertices vertices to path, storing forward and reverse densities; returns how many.
 /// In radiance mode a ray that leaves the scene adds an infinite light vertex. Each walk is
-/// instantiated in subpath.cpp for the stream types in use (Sampler, RngStream, PssSampler).
+/// instantiated in subpath.cpp for the stream types in use (Sampler, RngStream, PssSampler, MetropolisStream).
 template <SampleStream Stream>
 int random_walk(const Scene& scene, Ray ray, Stream& stream, Spectrum beta, float pdf_w, int max_vertices,
                 Transport mode, PathVertex* path, uint64_t& rays, const SubpathTestHooks* hooks = nullptr);

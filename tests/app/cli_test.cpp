@@ -497,6 +497,18 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           light_points      int    default 256    in [1, 1048576]  points per pass that area and environment lights are split into (direct = points)\n"
               "           threshold         float  default 0.02   in [0, 1]        largest error bound of a cluster in a cut, relative to the cut's estimate\n"
               "           max_cut           int    default 1000   in [1, 1048576]  most clusters in a cut\n"
+              "pssmlt   primary sample space MLT over BDPT: Markov chains of whole BDPT samples (--spp: mutations per pixel)\n" + depth +
+              "           bootstrap         int    default 100000 in [1, 67108864] independent samples per target function that estimate its normalisation b and seed the chains\n"
+              "           chains            int    default 1024   in [1, 1048576]  Markov chains in all (the image does not depend on the threads)\n"
+              "           p_large           float  default 0.3    in [0, 1]        probability that a mutation is a large step (a fresh, independent sample)\n"
+              "           small_step        enum   default \"exponential\" one of exponential, gaussian the small step: Kelemen's exponential perturbation or a Gaussian\n"
+              "           sigma             float  default 0.015625 in [1e-05, 0.5]  small step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma\n"
+              "mmlt     multiplexed MLT: chains per path length that also choose the BDPT strategy (--spp: mutations per pixel)\n" + depth +
+              "           bootstrap         int    default 100000 in [1, 67108864] independent samples per target function that estimate its normalisation b and seed the chains\n"
+              "           chains            int    default 1024   in [1, 1048576]  Markov chains in all (the image does not depend on the threads)\n"
+              "           p_large           float  default 0.3    in [0, 1]        probability that a mutation is a large step (a fresh, independent sample)\n"
+              "           small_step        enum   default \"exponential\" one of exponential, gaussian the small step: Kelemen's exponential perturbation or a Gaussian\n"
+              "           sigma             float  default 0.015625 in [1e-05, 0.5]  small step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"

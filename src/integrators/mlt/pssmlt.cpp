@@ -1,0 +1,41 @@
+#include "integrators/mlt/pssmlt.h"
+
+#include "integrators/bdpt.h"
+
+namespace neumann {
+
+ParamSpec PssmltIntegrator::params() { return markov_chain_params(); }
+
+PssmltIntegrator::PssmltIntegrator(const ParamSet& p) : MarkovChainIntegrator(read_chain_settings(p)) {}
+
+void PssmltIntegrator::evaluate(const Scene& scene, const RenderOptions& options, int, MetropolisStreams& streams,
+                                PathSample& out, uint64_t& rays) const {
+    const int max_depth = std::max(0, options.max_depth);
+    thread_local std::vector<PathVertex> cam_buf, light_buf;
+    if (cam_buf.size() < size_t(max_depth + 2)) cam_buf.resize(size_t(max_depth + 2));
+    if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));
+    Vec2f raster;
+    const Ray ray = primary_camera_ray(scene, streams.camera, raster);
+    const int nc = generate_camera_subpath(scene, ray, streams.camera, max_depth + 2, cam_buf.data(), rays);
+    const int nl = generate_light_subpath(scene, streams.light, max_depth + 1, light_buf.data(), rays);
+    const std::span<const PathVertex> cam(cam_buf.data(), size_t(nc)), lig(light_buf.data(), size_t(nl));
+    // Every strategy of the BDPT sample, in BDPT's order (so the connection numbers are read in
+    // the same order): the light-tracing ones (t = 1) where they land, the rest at the raster.
+    Spectrum at_raster;
+    for (int t = 1; t <= nc; ++t)
+        for (int s = 0; s <= nl; ++s) {
+            const int depth = s + t - 2;
+            if ((s == 1 && t == 1) || depth < 0 || depth > max_depth) continue;
+            Vec2f splat_at;
+            float w = 0;
+            const Spectrum c = connect_bdpt(scene, lig, cam, s, t, streams.connection, splat_at, w, rays);
+            if (c.is_black() || w <= 0) continue;
+            const Spectrum cw = c * w;
+            if (!cw.is_valid()) { out.f = std::numeric_limits<float>::quiet_NaN(); return; }
+            if (t == 1) out.add(splat_at, cw);
+            else at_raster += cw;
+        }
+    if (!at_raster.is_black()) out.add(raster, at_raster);
+}
+
+}  // namespace neumann

@@ -1,0 +1,22 @@
+// Primary sample space MLT (Kelemen, Szirmay-Kalos, Antal & Csonka 2002) over bidirectional path
+// tracing: a state is the vector of uniforms one BDPT sample reads (camera raster and lens, camera
+// subpath, light subpath, connections), and its value every MIS-weighted strategy's contribution
+// together, so the chain spends its mutations where the image is bright. docs/mlt.md.
+#pragma once
+#include "integrators/mlt/markov_chain.h"
+
+namespace neumann {
+
+class PssmltIntegrator : public MarkovChainIntegrator {
+  public:
+    static ParamSpec params();
+    explicit PssmltIntegrator(const ParamSet& p = ParamSet(params()));
+    const char* name() const override { return "pssmlt"; }
+
+  protected:
+    int target_count(const RenderOptions&) const override { return 1; }
+    void evaluate(const Scene& scene, const RenderOptions& options, int k, MetropolisStreams& streams, PathSample& out,
+                  uint64_t& rays) const override;
+};
+
+}  // namespace neumann
