@@ -56,6 +56,10 @@ struct RenderOptions {
     const std::atomic<bool>* cancel = nullptr;   // checked per pixel; an interrupted pass is dropped
     int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
+    /// Called on the rendering thread after every finished pass (never for one dropped by Ctrl-C),
+    /// with a function that develops the image as it stands (the crop window's size): for error
+    /// logs and partial images. Developing costs a pass over the film, so call it only when needed.
+    std::function<void(const RenderProgress&, const std::function<Image()>& develop)> pass_finished;
     float clamp = 0;              // > 0: every camera-path sample and image splat whose largest RGB
                                   // component exceeds it is scaled down to it (biased; 0 = off)
     CropWindow crop;              // render only this window (the image is its size); empty = all

@@ -193,6 +193,10 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         planner.finished(n, std::chrono::duration<double>(clock::now() - pass_start).count());
         spp_done += n;
         report(double(spp_done));
+        if (options.pass_finished) {
+            const RenderProgress p = make_progress(options, elapsed(), spp_done, spp_done, double(width) * height, status);
+            options.pass_finished(p, [&] { return film.develop(light_splat_samples(scene, options, spp_done)); });
+        }
     }
 
     result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));

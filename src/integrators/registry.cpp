@@ -6,6 +6,7 @@
 #include "integrators/bdpt.h"
 #include "integrators/debug_views.h"
 #include "integrators/light_tracer.h"
+#include "integrators/mlt/erpt.h"
 #include "integrators/mlt/mmlt.h"
 #include "integrators/mlt/pssmlt.h"
 #include "integrators/many_lights/lightcuts.h"
@@ -55,6 +56,8 @@ const std::vector<IntegratorEntry>& integrator_table() {
          make<PssmltIntegrator>, PssmltIntegrator::params, true},
         {"mmlt", "multiplexed MLT: chains per path length that also choose the BDPT strategy (--spp: mutations per pixel)",
          make<MmltIntegrator>, MmltIntegrator::params, true},
+        {"erpt", "energy redistribution path tracing: BDPT samples' energy spread by short chains (--spp: mutations per pixel)",
+         make<ErptIntegrator>, ErptIntegrator::params, true},
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},

@@ -79,6 +79,13 @@ class MetropolisStream {
         return {a, get_1d()};
     }
 
+    /// Sets number i of the start state (before it is first read), e.g. a raster position
+    /// stratified in a pixel.
+    void preset(size_t i, float v) {
+        if (x_.size() <= i) x_.resize(i + 1);
+        x_[i].value = v;
+        x_[i].modified = clock_->iteration;
+    }
     /// Replays from the first number (before each evaluation of a path).
     void start() { next_ = 0; }
     /// Keeps the proposal: the backups are dropped.

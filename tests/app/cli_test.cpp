@@ -509,6 +509,11 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           p_large           float  default 0.3    in [0, 1]        probability that a mutation is a large step (a fresh, independent sample)\n"
               "           small_step        enum   default \"exponential\" one of exponential, gaussian the small step: Kelemen's exponential perturbation or a Gaussian\n"
               "           sigma             float  default 0.015625 in [1e-05, 0.5]  small step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma\n"
+              "erpt     energy redistribution path tracing: BDPT samples' energy spread by short chains (--spp: mutations per pixel)\n" + depth +
+              "           chain_length      int    default 64     in [1, 1048576]  mutations of each energy-redistribution chain\n"
+              "           bootstrap         int    default 100000 in [1, 67108864] independent samples that estimate the mean energy, which sets the deposit\n"
+              "           small_step        enum   default \"exponential\" one of exponential, gaussian the mutation: Kelemen's exponential perturbation or a Gaussian\n"
+              "           sigma             float  default 0.015625 in [1e-05, 0.5]  step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"

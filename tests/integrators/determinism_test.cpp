@@ -105,7 +105,7 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
     // than the bound below allows; the optimised build runs them.
     const std::vector<const char*> names = {"bdpt", "path", "light"};
 #else
-    const std::vector<const char*> names = {"bdpt", "path", "light", "sppm", "photon", "vcm", "vpl", "lightcuts", "pssmlt", "mmlt"};
+    const std::vector<const char*> names = {"bdpt", "path", "light", "sppm", "photon", "vcm", "vpl", "lightcuts", "pssmlt", "mmlt", "erpt"};
 #endif
     for (const char* name : names) {
         auto integ = make_integrator(name);

@@ -1,15 +1,17 @@
-// The Metropolis integrators (pssmlt, mmlt) against closed forms and against BDPT.
+// The Metropolis integrators (pssmlt, mmlt, erpt) against closed forms and against BDPT.
 //
 // The image of a Metropolis render is its normalisation b times the chains' relative
 // distribution, so its mean is exactly the estimate of b: the closed sphere (every pixel sees the
 // same series) checks b alone, the Cornell box checks b for every seed and the distribution region
-// by region. A wrong b, or MMLT's strategy choice not divided by its probability, must fail.
+// by region. A wrong b, MMLT's strategy choice not divided by its probability, or ERPT's deposits
+// not matching its chain count, must fail. ERPT needs no b: its deposits carry the energy.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "bdpt_helpers.h"
 #include "integrators/bdpt.h"
+#include "integrators/mlt/erpt.h"
 #include "integrators/mlt/mmlt.h"
 #include "integrators/mlt/pssmlt.h"
 #include "render_helpers.h"
@@ -49,9 +51,10 @@ TEST(MltClosedSphere, EveryMethodAndDepthGivesTheSeries) {
     auto scene = closed_sphere();
     ASSERT_TRUE(scene);
     // Twelve runs and four standard errors (Student's t, 11 degrees of freedom: p = 0.002 each).
-    for (const std::string name : {"pssmlt", "mmlt"})
+    for (const std::string name : {"pssmlt", "mmlt", "erpt"})
         for (int n : {0, 1, 3, 5}) {
-            auto integ = make_chain(name, 4000);
+            auto integ = name == "erpt" ? make_integrator(name, params_of(name, {{"bootstrap", 4000}, {"chain_length", 16}}))
+                                        : std::unique_ptr<Integrator>(make_chain(name, 4000));
             const Estimate e = image_estimate(scene, *integ, 64, n, 12, 700);
             EXPECT_LE(std::abs(e.mean - series(n)), 4 * e.se + 1e-6 * series(n))
                 << name << " depth " << n << ": mean " << e.mean << " expected " << series(n) << " se " << e.se;
@@ -115,14 +118,16 @@ TEST(MltCornell, AgreesWithBdptRegionByRegion) {
     constexpr int depth = 5, runs = 8, blocks = 4;
     BdptIntegrator bdpt;
     const test::BlockStats ref = test::block_stats(scene, bdpt, 256, depth, runs, blocks, all, 730);
-    for (const std::string name : {"pssmlt", "mmlt"}) {
-        auto integ = make_chain(name, 20000);
+    for (const std::string name : {"pssmlt", "mmlt", "erpt"}) {
+        auto integ = name == "erpt" ? make_integrator(name, params_of(name, {{"bootstrap", 20000}}))
+                                    : std::unique_ptr<Integrator>(make_chain(name, 20000));
         const test::BlockStats st = test::block_stats(scene, *integ, 256, depth, runs, blocks, all, 740);
         const test::Agreement g = test::compare(st, ref);
         EXPECT_TRUE(test::agrees(g)) << name << ": " << test::describe(g);
         EXPECT_LT(g.image_rel_se, 0.02) << name << ": too noisy to be a test";
     }
-    // Negative controls: b 4 % too large, and MMLT's strategy choice left undivided.
+    // Negative controls: b 4 % too large, MMLT's strategy choice left undivided, ERPT's deposits
+    // 10 % too large for its number of chains.
     auto scaled = make_chain("pssmlt", 20000);
     scaled->test_hooks.normalisation_scale = 1.04;
     EXPECT_FALSE(test::agrees(test::compare(test::block_stats(scene, *scaled, 256, depth, runs, blocks, all, 740), ref)))
@@ -131,6 +136,10 @@ TEST(MltCornell, AgreesWithBdptRegionByRegion) {
     undivided->test_hooks.drop_strategy_count = true;
     EXPECT_FALSE(test::agrees(test::compare(test::block_stats(scene, *undivided, 256, depth, runs, blocks, all, 740), ref)))
         << "mmlt without the strategy count must be seen";
+    ErptIntegrator heavy(params_of("erpt", {{"bootstrap", 20000}}));
+    heavy.test_deposit_scale = 1.1;  // erpt is the noisiest of the three here: a larger error
+    EXPECT_FALSE(test::agrees(test::compare(test::block_stats(scene, heavy, 256, depth, runs, blocks, all, 740), ref)))
+        << "erpt depositing 10 % too much must be seen";
 }
 
 }  // namespace

@@ -86,3 +86,27 @@ TEST(PassHooks, AnInterruptedPassBeginsButDoesNotEnd) {
     ASSERT_EQ(integ.ended.size(), 1u);
     EXPECT_EQ(r.spp, integ.ended[0].samples) << "only the finished pass counts";
 }
+
+// pass_finished: called after every finished pass with the samples so far, and the image it
+// develops after the last pass is the one the render returns, bit for bit (both drivers).
+TEST(PassHooks, PassFinishedSeesEveryPassAndTheFinalImage) {
+    auto scene = scene_from_json(closed_emitting_box_json(0.5f, 0.5f));
+    ASSERT_TRUE(scene);
+    for (const char* name : {"path", "bdpt", "pssmlt", "erpt"}) {
+        auto integ = make_integrator(name);
+        RenderOptions opt = options_for(scene);
+        opt.spp = 6;
+        opt.max_depth = 2;
+        opt.max_pass_spp = 2;
+        std::vector<int> spp_seen;
+        Image last;
+        opt.pass_finished = [&](const RenderProgress& p, const std::function<Image()>& develop) {
+            spp_seen.push_back(p.spp_done);
+            last = develop();
+        };
+        const RenderResult r = integ->render(*scene.scene, opt);
+        EXPECT_EQ(spp_seen, (std::vector<int>{1, 3, 5, 6})) << name << ": passes of 1, 2, 2, 1";
+        ASSERT_EQ(last.pixels.size(), r.image.pixels.size()) << name;
+        for (size_t i = 0; i < last.pixels.size(); ++i) ASSERT_TRUE(last.pixels[i] == r.image.pixels[i]) << name << " pixel " << i;
+    }
+}

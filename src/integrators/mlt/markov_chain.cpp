@@ -190,9 +190,9 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     std::vector<std::vector<int64_t>> sums(static_cast<size_t>(T));
     for (int k = 0; k < T; ++k)
         if (per_target[size_t(k)] > 0) sums[size_t(k)].assign(size_t(A) * 3, 0);
-    auto splat = [&](const PathSample& s, double weight, int k) {
+    auto splat_into = [&](std::vector<std::vector<int64_t>>& into, const PathSample& s, double weight, int k) {
         if (!(weight > 0) || !(s.f > 0)) return;
-        int64_t* acc = sums[size_t(k)].data();
+        int64_t* acc = into[size_t(k)].data();
         const double scale = weight / double(s.f) * fixed_point;
         for (const PathContribution& c : s.contributions) {
             if (!(c.raster.x >= 0) || !(c.raster.y >= 0) || !(c.raster.x < float(W)) || !(c.raster.y < float(H))) continue;
@@ -203,6 +203,52 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
                 std::atomic_ref<int64_t>(acc[3 * p + size_t(q)]).fetch_add(int64_t(v + 0.5), std::memory_order_relaxed);
             }
         }
+    };
+    auto splat = [&](const PathSample& s, double weight, int k) { splat_into(sums, s, weight, k); };
+
+    // The image as it stands, changing nothing: b from the bootstrap and the chains' large steps
+    // so far, each target's sums with what its chains' current states have gathered and not yet
+    // splatted (that is splatted once, when a state is replaced, so that the split into passes
+    // changes no rounding). Pixel = b_k A / M_k times target k's sums, summed over the targets.
+    ChainCounters totals;
+    double b_total = 0, var_b = 0;
+    auto develop = [&]() -> Image {
+        totals = {};
+        std::vector<uint64_t> target_mutations(size_t(T), 0), samples_b(size_t(T), 0);
+        std::vector<double> f_sum = boot_f, f2_sum = boot_f2;
+        for (const Chain& ch : chains) {
+            totals.add(ch.counts);
+            target_mutations[size_t(ch.target)] += ch.counts.mutations;
+            // Large steps are independent samples of the target: they refine its b.
+            f_sum[size_t(ch.target)] += ch.counts.large_f;
+            f2_sum[size_t(ch.target)] += ch.counts.large_f2;
+            samples_b[size_t(ch.target)] += ch.counts.large_n;
+        }
+        std::vector<std::vector<int64_t>> all = sums;
+        for (const Chain& ch : chains) splat_into(all, ch.current, ch.current_weight, ch.target);
+        b_total = var_b = 0;
+        std::vector<double> scale(static_cast<size_t>(T), 0.0);
+        for (int k = 0; k < T; ++k) {
+            const double nk = double(N) + double(samples_b[size_t(k)]);
+            const double raw = f_sum[size_t(k)] / nk;
+            const double var = std::max(0.0, f2_sum[size_t(k)] / nk - raw * raw);
+            const double mean = raw * test_hooks.normalisation_scale;
+            b_total += mean;
+            var_b += var / nk;
+            if (target_mutations[size_t(k)] > 0)
+                scale[size_t(k)] = mean * double(A) / double(target_mutations[size_t(k)]) / fixed_point;
+        }
+        Image img(window.width(), window.height());
+        for (int y = window.y0; y < window.y1; ++y)
+            for (int x = window.x0; x < window.x1; ++x) {
+                const size_t p = size_t(y) * size_t(W) + size_t(x);
+                double v[3] = {0, 0, 0};
+                for (int k = 0; k < T; ++k)
+                    if (scale[size_t(k)] > 0)
+                        for (int q = 0; q < 3; ++q) v[q] += scale[size_t(k)] * double(all[size_t(k)][3 * p + size_t(q)]);
+                img.at(x - window.x0, y - window.y0) = Spectrum(float(v[0]), float(v[1]), float(v[2]));
+            }
+        return img;
     };
 
     PassPlanner planner(options, 4096);
@@ -277,47 +323,12 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
         }
         spp_done += n;
         planner.finished(n, std::chrono::duration<double>(clock::now() - pass_start).count());
-        if (options.progress) options.progress(make_progress(options, elapsed(), spp_done, spp_done, double(A), {}));
+        const RenderProgress p = make_progress(options, elapsed(), spp_done, spp_done, double(A), {});
+        if (options.progress) options.progress(p);
+        if (options.pass_finished) options.pass_finished(p, develop);
     }
 
-    ChainCounters totals;
-    std::vector<uint64_t> target_mutations(size_t(T), 0), samples_b(size_t(T), 0);
-    for (const Chain& ch : chains) {
-        totals.add(ch.counts);
-        target_mutations[size_t(ch.target)] += ch.counts.mutations;
-        // Large steps are independent samples of the target: they refine its b.
-        boot_f[size_t(ch.target)] += ch.counts.large_f;
-        boot_f2[size_t(ch.target)] += ch.counts.large_f2;
-        samples_b[size_t(ch.target)] += ch.counts.large_n;
-    }
-    // What each chain's current state has gathered since it became the state, splatted once here
-    // (not at every pass's end, so that the split into passes changes no rounding).
-    for (const Chain& ch : chains) splat(ch.current, ch.current_weight, ch.target);
-
-    // Develop: pixel = b_k A / M_k times target k's splat sums, summed over the targets; b_k from
-    // the bootstrap and the large steps together. Its standard error comes from the same samples.
-    double b_total = 0, var_b = 0;
-    std::vector<double> scale(static_cast<size_t>(T), 0.0);
-    for (int k = 0; k < T; ++k) {
-        const double nk = double(N) + double(samples_b[size_t(k)]);
-        const double raw = boot_f[size_t(k)] / nk;
-        const double var = std::max(0.0, boot_f2[size_t(k)] / nk - raw * raw);
-        const double mean = raw * test_hooks.normalisation_scale;
-        b_total += mean;
-        var_b += var / nk;
-        if (target_mutations[size_t(k)] > 0)
-            scale[size_t(k)] = mean * double(A) / double(target_mutations[size_t(k)]) / fixed_point;
-    }
-    result.image = Image(window.width(), window.height());
-    for (int y = window.y0; y < window.y1; ++y)
-        for (int x = window.x0; x < window.x1; ++x) {
-            const size_t p = size_t(y) * size_t(W) + size_t(x);
-            double v[3] = {0, 0, 0};
-            for (int k = 0; k < T; ++k)
-                if (scale[size_t(k)] > 0)
-                    for (int q = 0; q < 3; ++q) v[q] += scale[size_t(k)] * double(sums[size_t(k)][3 * p + size_t(q)]);
-            result.image.at(x - window.x0, y - window.y0) = Spectrum(float(v[0]), float(v[1]), float(v[2]));
-        }
+    result.image = develop();
     result.spp = spp_done;
     result.seconds = elapsed();
     result.samples = totals.mutations;

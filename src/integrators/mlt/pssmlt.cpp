@@ -10,7 +10,11 @@ PssmltIntegrator::PssmltIntegrator(const ParamSet& p) : MarkovChainIntegrator(re
 
 void PssmltIntegrator::evaluate(const Scene& scene, const RenderOptions& options, int, MetropolisStreams& streams,
                                 PathSample& out, uint64_t& rays) const {
-    const int max_depth = std::max(0, options.max_depth);
+    evaluate_bdpt_sample(scene, std::max(0, options.max_depth), streams, out, rays);
+}
+
+void evaluate_bdpt_sample(const Scene& scene, int max_depth, MetropolisStreams& streams, PathSample& out,
+                          uint64_t& rays) {
     thread_local std::vector<PathVertex> cam_buf, light_buf;
     if (cam_buf.size() < size_t(max_depth + 2)) cam_buf.resize(size_t(max_depth + 2));
     if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));

@@ -7,6 +7,12 @@
 
 namespace neumann {
 
+/// The value of a state that is a whole BDPT sample (pssmlt's and erpt's): every strategy's
+/// MIS-weighted contribution, those of light tracing (t = 1) where they land, the others at the
+/// state's raster position.
+void evaluate_bdpt_sample(const Scene& scene, int max_depth, MetropolisStreams& streams, PathSample& out,
+                          uint64_t& rays);
+
 class PssmltIntegrator : public MarkovChainIntegrator {
   public:
     static ParamSpec params();
