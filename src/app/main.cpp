@@ -1,4 +1,4 @@
-// The neumann command line: `neumann render SCENE.json ...` and `neumann info SCENE.json`.
+// The neumann command line: `neumann render SCENE.json|SCENE.pbrt ...` and `neumann info SCENE`.
 // The only place allowed to exit(): library code reports into Diagnostics and returns.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -77,8 +77,8 @@ int run_command(int argc, char** argv) {
 
     RenderArgs args;
     auto* render = app.add_subcommand("render", "Render a scene to an image");
-    render->add_option("scene", args.scene, "Scene file (JSON)")->required();
-    render->add_option("-o,--output", args.output, "Output image: .exr/.pfm (linear float), .hdr (RGBE), .png (tone-mapped sRGB)");
+    render->add_option("scene", args.scene, "Scene file: JSON, or pbrt-v4 (.pbrt)")->required();
+    render->add_option("-o,--output", args.output, "Output image: .exr/.pfm (linear float), .hdr (RGBE), .png (tone-mapped sRGB); default: SCENE.png, or a .pbrt file's Film filename");
     render->add_option("--integrator", args.integrator, "Integrator: path, light, bdpt, ao, normals, albedo");
     render->add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
     render->add_option("--time", args.time_s, "Time budget in seconds of rendering (whole passes; loading not counted)")
@@ -110,7 +110,7 @@ int run_command(int argc, char** argv) {
 
     InfoArgs info_args;
     auto* info = app.add_subcommand("info", "Describe a scene (shapes, triangles, lights, materials, bounds) or the integrators");
-    info->add_option("scene", info_args.scene, "Scene file (JSON)");
+    info->add_option("scene", info_args.scene, "Scene file: JSON, or pbrt-v4 (.pbrt)");
     info->add_flag("--integrators", info_args.integrators, "List every integrator with its parameters, types, defaults and ranges");
     info->add_option("--accel", info_args.accel, "Acceleration structure to build and time");
 

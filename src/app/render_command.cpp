@@ -172,9 +172,11 @@ int run_render(const RenderArgs& args) {
         print_error("unknown --sampler '" + *args.sampler + "' (expected independent, stratified or sobol)");
         return 2;
     }
+    // A pbrt-v4 file names its image; it is known once the scene is read, so its checks wait.
+    const bool output_from_scene = args.output.empty() && lower_extension(args.scene) == ".pbrt";
     std::string output = args.output.empty() ? fs::path(args.scene).stem().string() + ".png" : args.output;
     std::string ext = lower_extension(output);
-    if (ext != ".exr" && ext != ".pfm" && ext != ".hdr" && ext != ".png") {
+    if (!output_from_scene && ext != ".exr" && ext != ".pfm" && ext != ".hdr" && ext != ".png") {
         print_error("unsupported output format '" + ext + "' for '" + output + "' (expected .exr, .pfm, .hdr or .png)");
         return 2;
     }
@@ -185,12 +187,12 @@ int run_render(const RenderArgs& args) {
             print_error("unknown --aov '" + bad + "' (valid: alpha, albedo, normal, depth, variance)");
             return 2;
         }
-        if (ext != ".exr") { print_error("--aov needs an .exr output, got '" + output + "'"); return 2; }
+        if (ext != ".exr" && !output_from_scene) { print_error("--aov needs an .exr output, got '" + output + "'"); return 2; }
     }
     // Alpha only when asked (Mitsuba always writes it): its first-hit ray per sample made the
     // path-traced Cornell box about 16 % slower.
     std::string io_error;
-    if (!check_writable(output, io_error)) { print_error(io_error); return 2; }
+    if (!output_from_scene && !check_writable(output, io_error)) { print_error(io_error); return 2; }
     if (args.stats && !check_writable(*args.stats, io_error)) { print_error(io_error); return 2; }
     set_thread_count(args.threads.value_or(0));
 
@@ -212,6 +214,12 @@ int run_render(const RenderArgs& args) {
                      args.scene.c_str(), skipped, scene->triangle_count());
 
     RenderSettings& s = loaded.settings;
+    if (output_from_scene && !s.output.empty()) {
+        output = s.output;
+        ext = lower_extension(output);
+        if (args.aov && ext != ".exr") { print_error("--aov needs an .exr output, got '" + output + "' (the Film's filename; give -o)"); return 2; }
+        if (!check_writable(output, io_error)) { print_error(io_error); return 2; }
+    }
     const std::string chosen = args.integrator.value_or(s.integrator);
     if (args.sampler) s.sampler = sampler_kind;
     if (args.resolution) {
@@ -221,6 +229,17 @@ int run_render(const RenderArgs& args) {
         scene->camera = Camera(d);
     }
     const int full_w = scene->camera.width(), full_h = scene->camera.height();
+    // A crop window of the scene (pbrt's Film cropwindow, in fractions: pixels from ceil(f * size)).
+    const RenderSettings::CropFraction& cf = s.crop;
+    if (!args.crop && (cf.x0 > 0 || cf.x1 < 1 || cf.y0 > 0 || cf.y1 < 1)) {
+        crop = {int(std::ceil(cf.x0 * float(full_w))), int(std::ceil(cf.y0 * float(full_h))),
+                int(std::ceil(cf.x1 * float(full_w))), int(std::ceil(cf.y1 * float(full_h)))};
+        if (crop.empty()) {
+            print_error(fmt::format("the scene's crop window is empty at {}x{}", full_w, full_h));
+            return 2;
+        }
+    }
+    const bool cropped = args.crop || !crop.empty();
     if (args.crop && !(crop.x0 >= 0 && crop.y0 >= 0 && crop.x1 > crop.x0 && crop.y1 > crop.y0 && crop.x1 <= full_w &&
                        crop.y1 <= full_h)) {
         print_error(fmt::format("--crop {} is not a window of the {}x{} image (need 0 <= x0 < x1 <= {} and 0 <= y0 < y1 <= {})",
@@ -246,7 +265,7 @@ int run_render(const RenderArgs& args) {
     opt.time_budget_s = args.time_s.value_or(0);
     opt.spp = args.spp.value_or(args.time_s ? 0 : s.spp);
     opt.cancel = args.cancel;
-    opt.clamp = float(args.clamp.value_or(0));
+    opt.clamp = float(args.clamp.value_or(s.clamp));
     opt.crop = crop;
     opt.layers = layers;
     if (args.clamp && !(opt.clamp > 0 && std::isfinite(opt.clamp))) {
@@ -282,7 +301,7 @@ int run_render(const RenderArgs& args) {
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
     const Image out_image = ext == ".png" ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
     ImageWriteOptions write_options;
-    if (args.crop) {
+    if (cropped) {
         // EXR keeps where the crop sits: its data window inside the full display window.
         write_options.display_width = full_w;
         write_options.display_height = full_h;

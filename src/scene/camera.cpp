@@ -8,7 +8,7 @@ Camera::Camera(const CameraDesc& desc) : desc_(desc) {
     Vec3f forward = normalize(desc.look_at - desc.position);
     Vec3f right = normalize(cross(forward, desc.up));
     Vec3f up = cross(right, forward);
-    frame_ = Frame(right, up, forward);
+    frame_ = Frame(desc.mirrored ? -right : right, up, forward);
     float half_short = std::tan(radians(desc.fov_deg) * 0.5f);
     float aspect = float(desc.width) / float(desc.height);
     if (aspect >= 1) { half_h_ = half_short; half_w_ = half_short * aspect; }

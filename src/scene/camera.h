@@ -1,7 +1,7 @@
 // Pinhole and thin-lens cameras. Besides generating rays they can be connected to from a surface
 // point (sample_Wi) and report their importance and its densities (We, pdf_We), which light tracing
 // and bidirectional methods need (Veach 1997, ch. 10; pbrt-v3 16.1).
-// Conventions: the image's right is forward x up; fov is the full angle across the shorter side.
+// Conventions: the image's right is forward x up (up x forward when mirrored); fov is the full angle across the shorter side.
 #pragma once
 #include <optional>
 #include "math/ray.h"
@@ -18,6 +18,9 @@ struct CameraDesc {
     int width = 512, height = 512;
     float aperture_radius = 0;  // 0 = pinhole
     float focus_distance = 1;
+    // The image's right is up x forward instead of forward x up: the mirror image, as pbrt's
+    // left-handed camera space sees a scene (scene_file/pbrt/).
+    bool mirrored = false;
 };
 
 struct CameraWiSample {

@@ -35,6 +35,11 @@ struct RenderSettings {
     FilterKind filter = FilterKind::Box;
     std::vector<IntegratorParamEntry> integrator_params;  // for the block's own "type"
     SourceLoc integrator_loc;  // where the block starts (for warnings about it)
+    // What a pbrt-v4 Film asks for (the JSON format has no such keys); the command line's -o,
+    // --crop and --clamp take precedence.
+    std::string output;  // image to write when no -o is given; empty = the scene's name .png
+    struct CropFraction { float x0 = 0, x1 = 1, y0 = 0, y1 = 1; } crop;  // of the image, in [0, 1]
+    float clamp = 0;     // > 0: largest RGB component a sample may have
 };
 
 }  // namespace neumann
