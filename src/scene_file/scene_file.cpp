@@ -4,9 +4,11 @@
 #include "scene_file/scene_file.h"
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 
 #include "core/read_file.h"
+#include "scene_file/pbrt/pbrt_scene.h"
 #include "scene_file/scene_builder.h"
 
 namespace neumann {
@@ -60,6 +62,9 @@ LoadedScene load_scene_from_string(std::string_view text, const std::string& nam
 }
 
 LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".pbrt") return load_pbrt_scene(path, diag, options);
     std::string error;
     auto text = read_whole_file(path, error);
     if (!text) {
