@@ -102,6 +102,15 @@ int run_command(int argc, char** argv) {
     render->add_option("--write-strategies", args.write_strategies,
                        "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder "
                        "(--param write_strategies=DIR)");
+    render->add_option("--write-techniques", args.write_techniques,
+                       "vcm, bpm: write the connections' and merging's shares of the image as connections.exr and "
+                       "merging.exr into this folder (--param write_techniques=DIR)");
+    render->add_option("--checkpoint", args.checkpoint,
+                       "Write the render's whole state to this file every --checkpoint-every seconds, at the end and on Ctrl-C");
+    render->add_option("--checkpoint-every", args.checkpoint_every_s, "Seconds between checkpoints (default 60)")
+        ->check(positive_number("--checkpoint-every must be a number of seconds > 0", "SECONDS > 0"));
+    render->add_option("--resume", args.resume,
+                       "Continue the render saved in this checkpoint (the same scene and settings; refused otherwise)");
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
     bool fp_traps = false;
     render->add_flag("--fp-traps", fp_traps,

@@ -13,8 +13,10 @@
 
 #include <fmt/format.h>
 
+#include "app/checkpoint_file.h"
 #include "app/progress_bar.h"
 #include "core/parallel.h"
+#include "core/read_file.h"
 #include "film/io/image_io.h"
 #include "film/tonemap.h"
 #include "integrators/integrator.h"
@@ -146,6 +148,22 @@ std::optional<ParamSet> integrator_params(const RenderSettings& s, const std::st
         params.set(name, std::move(v));
     }
     return params;
+}
+
+/// The parameter values as NAME=VALUE, in the declaration's order.
+std::string describe_params(const ParamSpec& spec, const ParamSet& p) {
+    std::string out;
+    for (const ParamDecl& d : spec) {
+        ParamValue v;
+        switch (d.type) {
+            case ParamType::Bool: v = p.get_bool(d.name); break;
+            case ParamType::Int: v = p.get_int(d.name); break;
+            case ParamType::Float: v = p.get_float(d.name); break;
+            case ParamType::String: v = p.get_string(d.name); break;
+        }
+        out += (out.empty() ? "" : ",") + d.name + "=" + format_param_value(v);
+    }
+    return out;
 }
 
 }  // namespace
@@ -282,6 +300,56 @@ int run_render(const RenderArgs& args) {
         }
         params->set("write_strategies", *args.write_strategies);
     }
+    if (args.write_techniques) {
+        if (chosen != "vcm" && chosen != "bpm") { print_error("--write-techniques needs --integrator vcm or bpm"); return 2; }
+        std::error_code ec;
+        fs::create_directories(*args.write_techniques, ec);
+        if (!fs::is_directory(*args.write_techniques, ec)) {
+            print_error("cannot create the techniques folder '" + *args.write_techniques + "'");
+            return 2;
+        }
+        params->set("write_techniques", *args.write_techniques);
+    }
+    if (args.checkpoint_every_s && !args.checkpoint) { print_error("--checkpoint-every needs --checkpoint FILE"); return 2; }
+    // What a checkpoint belongs to: everything that changes the image, and the scene file's bytes.
+    CheckpointIdentity identity;
+    std::string resume_state;
+    int checkpoints_written = 0;
+    double checkpoint_s = 0;  // spent writing them, inside the render's time
+    Checkpointing checkpointing;
+    if (args.checkpoint || args.resume) {
+        const std::optional<std::string> scene_bytes = read_whole_file(args.scene, io_error);
+        identity = {{"build", "neumann 0.1.0 " + std::to_string(sizeof(void*) * 8) + "-bit"},
+                    {"scene", content_hash(scene_bytes.value_or(""))},
+                    {"integrator", chosen},
+                    {"parameters", describe_params(entry->params(), *params)},
+                    {"seed", std::to_string(opt.seed)},
+                    {"max_depth", std::to_string(opt.max_depth)},
+                    {"resolution", fmt::format("{}x{}", full_w, full_h)},
+                    {"crop", fmt::format("{},{},{},{}", crop.x0, crop.y0, crop.x1, crop.y1)},
+                    {"sampler", std::to_string(int(opt.sampler))},
+                    {"filter", std::to_string(int(opt.filter))},
+                    {"clamp", fmt::format("{}", opt.clamp)},
+                    {"accel", scene->accel() ? scene->accel()->name() : "none"},
+                    {"aov", args.aov.value_or("")}};
+    }
+    if (args.resume) {
+        int spp_there = 0;
+        if (!read_checkpoint(*args.resume, identity, resume_state, spp_there, io_error)) { print_error(io_error); return 2; }
+        opt.resume = &resume_state;
+        if (!args.quiet) std::fprintf(stderr, "neumann: resuming %s at %d spp\n", args.resume->c_str(), spp_there);
+    }
+    if (args.checkpoint) {
+        checkpointing.every_s = args.checkpoint_every_s.value_or(60);
+        checkpointing.write = [&](std::string&& state, int spp_done) {
+            const auto t0 = clock::now();
+            std::string error;
+            if (!write_checkpoint(*args.checkpoint, identity, state, spp_done, error)) print_error(error);
+            ++checkpoints_written;
+            checkpoint_s += std::chrono::duration<double>(clock::now() - t0).count();
+        };
+        opt.checkpoint = &checkpointing;
+    }
     auto integrator = entry->make(*params);
     ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
@@ -291,6 +359,10 @@ int run_render(const RenderArgs& args) {
     RenderResult result = integrator->render(*scene, opt);
     bar.finish();
     for (const std::string& w : result.warnings) std::fprintf(stderr, "neumann: warning: %s\n", w.c_str());
+    if (!result.error.empty()) {
+        print_error((args.resume ? "--resume " + *args.resume + ": " : std::string()) + result.error);
+        return 2;
+    }
     if (result.cancelled && result.spp == 0) {
         // Nothing finished: an image of zeros would only replace whatever the user has.
         std::fprintf(stderr, "neumann: interrupted before the first pass finished; nothing written\n");
@@ -324,7 +396,10 @@ int run_render(const RenderArgs& args) {
             integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
             result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
             scene->accel_build_ms, window.x0, window.y0, window.x1, window.y1, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
-            json::escape(output), extra_stats_json(result.extra_stats));
+            json::escape(output),
+            extra_stats_json(result.extra_stats) +
+                (args.checkpoint ? fmt::format(",\n  \"checkpoints\": {},\n  \"checkpoint_seconds\": {:.6f}", checkpoints_written, checkpoint_s)
+                                 : std::string()));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {

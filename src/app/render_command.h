@@ -12,7 +12,9 @@ namespace neumann {
 struct RenderArgs {
     std::string scene;
     std::string output;              // default: the scene's name with .png beside the working folder
-    std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies, crop, aov;
+    std::optional<std::string> integrator, resolution, accel, sampler, stats, write_strategies, write_techniques, crop, aov;
+    std::optional<std::string> checkpoint, resume;  // checkpoint file to write; one to continue from
+    std::optional<double> checkpoint_every_s;
     std::optional<int> spp, threads, max_depth;
     std::optional<uint64_t> seed;
     std::vector<std::string> params;  // NAME=VALUE, checked against the integrator's declaration

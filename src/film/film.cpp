@@ -48,4 +48,34 @@ Image Film::develop(double splat_samples_per_pixel) const {
     return img;
 }
 
+void Film::save(StateWriter& w) const {
+    w.tag("film");
+    w.put(int32_t(width_));
+    w.put(int32_t(height_));
+    w.put_vector(pixels_);
+    w.put_vector(splat_);
+    w.put(uint64_t(channel_count_));
+    w.put_vector(channels_);
+}
+
+bool Film::load(StateReader& r) {
+    if (!r.expect("film") || r.get<int32_t>() != width_ || r.get<int32_t>() != height_) { r.fail(); return false; }
+    std::vector<Pixel> pixels;
+    std::vector<double> splat, channels;
+    r.get_vector(pixels);
+    r.get_vector(splat);
+    const uint64_t count = r.get<uint64_t>();
+    r.get_vector(channels);
+    if (!r.ok() || pixels.size() != pixels_.size() || (!splat.empty() && splat.size() != pixels_.size() * 3) ||
+        count != channel_count_ || channels.size() != channels_.size()) {
+        r.fail();
+        return false;
+    }
+    pixels_ = std::move(pixels);
+    splat_ = std::move(splat);
+    channels_ = std::move(channels);
+    has_splats_ = !splat_.empty();
+    return true;
+}
+
 }  // namespace neumann

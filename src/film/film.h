@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 #include "core/image.h"
+#include "core/state_io.h"
 #include "math/vec.h"
 
 namespace neumann {
@@ -73,6 +74,10 @@ class Film {
     /// The current estimate: weighted pixel means plus splats divided by splat_samples_per_pixel.
     Image develop(double splat_samples_per_pixel = 1) const;
     bool has_splats() const { return has_splats_; }
+    /// Every sum of the film (pixels, splats, channels) for a checkpoint; load refuses a state of
+    /// another size.
+    void save(StateWriter& w) const;
+    bool load(StateReader& r);
 
   private:
     struct Pixel { double sum[3] = {0, 0, 0}; double weight = 0; };

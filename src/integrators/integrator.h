@@ -46,6 +46,14 @@ struct LayerRequest {
     bool any() const { return alpha || albedo || normal || depth || variance; }
 };
 
+/// Checkpoints: after a finished pass when every_s seconds have passed since the last one (or
+/// since the start), after the last pass, and when Ctrl-C stops the render, the driver hands the
+/// render's whole state (what a later render needs to continue it bit for bit) to write.
+struct Checkpointing {
+    double every_s = 0;  // 0: only at the end and on Ctrl-C
+    std::function<void(std::string&& state, int spp_done)> write;
+};
+
 struct RenderOptions {
     int spp = 16;                 // samples per pixel to reach (with a time budget: a cap, 0 = none)
     double time_budget_s = 0;     // 0 = none; otherwise stop before a pass would end past it
@@ -64,6 +72,11 @@ struct RenderOptions {
                                   // component exceeds it is scaled down to it (biased; 0 = off)
     CropWindow crop;              // render only this window (the image is its size); empty = all
     LayerRequest layers;          // nothing is allocated for layers not asked for
+    const Checkpointing* checkpoint = nullptr;
+    /// A state written through checkpoint by the same integrator, scene and settings: the render
+    /// continues from it (the caller has checked where it came from; a state that does not fit
+    /// is refused with RenderResult::error).
+    const std::string* resume = nullptr;
 };
 
 /// The options a scene file's settings ask for (integrator and its parameters aside); the app then
@@ -88,6 +101,7 @@ struct RenderResult {
     uint64_t invalid_samples = 0; // NaN, infinite or negative estimates rejected before the film
     bool cancelled = false;       // stopped by options.cancel (the image holds the finished passes)
     std::vector<std::string> warnings;  // for the user, one line each: the library prints nothing
+    std::string error;            // non-empty: nothing was rendered (a resume state that does not fit)
     /// Counters of the integrator's own (photons traced and stored, ...), for --stats.
     std::vector<std::pair<std::string, double>> extra_stats;
 };

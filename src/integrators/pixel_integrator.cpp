@@ -69,6 +69,41 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     int spp_done = 0;
     int pass_index = 0;
 
+    // Checkpoints: the films, the samples done and the integrator's own state; the samplers
+    // are keyed by (seed, pixel, sample index), so nothing else is needed to continue.
+    auto save = [&] {
+        StateWriter w;
+        w.tag("pixel-driver");
+        w.tag(name());
+        w.put(int32_t(spp_done));
+        w.put(int32_t(pass_index));
+        w.put(uint64_t(films.size()));
+        for (const Film* f : films) f->save(w);
+        uint64_t rays = 0, invalid = 0;
+        for (const auto& c : counters) { rays += c.rays; invalid += c.invalid; }
+        w.put(rays);
+        w.put(invalid);
+        save_state(w);
+        options.checkpoint->write(w.take(), spp_done);
+    };
+    if (options.resume) {
+        StateReader r(*options.resume);
+        bool ok = r.expect("pixel-driver") && r.expect(name());
+        spp_done = r.get<int32_t>();
+        pass_index = r.get<int32_t>();
+        ok = ok && r.get<uint64_t>() == films.size();
+        for (Film* f : films) ok = ok && f->load(r);
+        counters[0].rays = r.get<uint64_t>();
+        counters[0].invalid = r.get<uint64_t>();
+        ok = ok && load_state(r) && r.ok() && r.at_end() && spp_done >= 0 && spp_done <= planner.target();
+        if (!ok) {
+            result.error = "the checkpoint's state does not fit this render";
+            result.image = Image(width, height);
+            return result;
+        }
+    }
+    double last_checkpoint_s = 0;
+
     // Progress, also from inside long passes (a tile that finishes reports when a second has passed).
     std::mutex progress_mutex;
     double last_report_s = -1;
@@ -193,12 +228,18 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         planner.finished(n, std::chrono::duration<double>(clock::now() - pass_start).count());
         spp_done += n;
         report(double(spp_done));
+        if (options.checkpoint && options.checkpoint->every_s > 0 &&
+            elapsed() - last_checkpoint_s >= options.checkpoint->every_s) {
+            save();
+            last_checkpoint_s = elapsed();
+        }
         if (options.pass_finished) {
             const RenderProgress p = make_progress(options, elapsed(), spp_done, spp_done, double(width) * height, status);
             options.pass_finished(p, [&] { return film.develop(light_splat_samples(scene, options, spp_done)); });
         }
     }
 
+    if (options.checkpoint) save();  // at the end, and after Ctrl-C (the finished passes)
     result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
     if (layout.count > 0) result.layers = develop_layers(film, layout, spp_done);
     result.spp = spp_done;

@@ -2,6 +2,7 @@
 // over tiles on the task pool, with every sample keyed by (seed, pixel, sample index) so the image
 // is identical for any thread count and any pass schedule.
 #pragma once
+#include "core/state_io.h"
 #include "integrators/integrator.h"
 
 namespace neumann {
@@ -67,6 +68,12 @@ class PixelIntegrator : public Integrator {
     /// Extra films that splats may target (SplatRecorder::add's target i + 1 is films[i]); they are
     /// filled in the same fixed order as the image. Asked once per render.
     virtual std::vector<Film*> extra_splat_films() const { return {}; }
+
+    /// What the integrator keeps across passes besides the films (SPPM's per-pixel statistics),
+    /// for checkpoints; called between passes. load_state restores it before the first pass of a
+    /// resumed render and returns false when the state does not fit. The defaults keep nothing.
+    virtual void save_state(StateWriter&) const {}
+    virtual bool load_state(StateReader&) const { return true; }
 };
 
 /// Integrators that estimate each pixel from camera paths (path, ao, normals, albedo): the driver's

@@ -50,6 +50,11 @@ class Pcg32 {
         for (;;) { uint32_t r = next_u32(); if (r >= threshold) return r % bound; }
     }
 
+    /// The generator's whole state, for checkpoints.
+    uint64_t raw_state() const { return state_; }
+    uint64_t raw_increment() const { return inc_; }
+    void set_raw(uint64_t state, uint64_t increment) { state_ = state; inc_ = increment; }
+
   private:
     uint64_t state_, inc_;
 };

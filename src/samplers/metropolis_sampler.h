@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <vector>
+#include "core/state_io.h"
 #include "math/constants.h"
 #include "math/rng.h"
 #include "math/vec.h"
@@ -98,6 +99,14 @@ class MetropolisStream {
     size_t size() const { return x_.size(); }
     float value(size_t i) const { return x_[i].value; }
 
+    /// Between proposals (nothing pending), for checkpoints.
+    void save(StateWriter& w) const { w.put_vector(x_); }
+    bool load(StateReader& r) {
+        changed_.clear();
+        next_ = 0;
+        return r.get_vector(x_);
+    }
+
   private:
     struct Number {
         float value = 0, saved_value = 0;
@@ -160,6 +169,28 @@ class MetropolisStreams {
     /// The chain's own random numbers (step kind, acceptance), beside the mutations' draws.
     Pcg32& rng() { return clock_.rng; }
     int64_t iteration() const { return clock_.iteration; }
+
+    /// The whole chain state between proposals, for checkpoints.
+    void save(StateWriter& w) const {
+        w.put(clock_.iteration);
+        w.put(clock_.last_large);
+        w.put(clock_.large);
+        w.put(clock_.small);
+        w.put(clock_.rng.raw_state());
+        w.put(clock_.rng.raw_increment());
+        camera.save(w);
+        light.save(w);
+        connection.save(w);
+    }
+    bool load(StateReader& r) {
+        clock_.iteration = r.get<int64_t>();
+        clock_.last_large = r.get<int64_t>();
+        clock_.large = r.get<bool>();
+        clock_.small = r.get<Perturbation>();
+        const uint64_t state = r.get<uint64_t>(), inc = r.get<uint64_t>();
+        clock_.rng.set_raw(state, inc);
+        return camera.load(r) && light.load(r) && connection.load(r) && r.ok();
+    }
 
     MetropolisStream camera, light, connection;
 

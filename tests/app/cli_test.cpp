@@ -478,11 +478,13 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "vcm      vertex connection and merging: BDPT's connections and photon merging under one MIS (--spp: iterations)\n" + depth +
               "           radius            float  default 0      >= 0             initial merging radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
               "           alpha             float  default 0.75   in [0.001, 1]    radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed\n"
+              "           write_techniques  string default \"\"                      folder to write connections.exr and merging.exr into, the image's two parts (\"\" = none)\n"
               "           connections       bool   default true   true or false    vertex connections (BDPT's techniques, light tracing, next-event estimation)\n"
               "           merging           bool   default true   true or false    vertex merging (density estimation at every camera vertex)\n"
               "bpm      bidirectional photon mapping: merging at every camera vertex, with MIS (--spp: iterations)\n" + depth +
               "           radius            float  default 0      >= 0             initial merging radius in scene units (0 = two pixel widths at the camera's look-at distance)\n"
               "           alpha             float  default 0.75   in [0.001, 1]    radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed\n"
+              "           write_techniques  string default \"\"                      folder to write connections.exr and merging.exr into, the image's two parts (\"\" = none)\n"
               "vpl      instant radiosity: virtual point lights on light paths, summed at each camera vertex (--spp: VPL sets)\n" + depth +
               "           light_paths       int    default 1024   in [1, 67108864] light paths traced per pass; each leaves a VPL at every non-delta hit\n"
               "           clamp             float  default 0      >= 0             bound on the geometry term cos cos / d^2 of a connection (0 = none; biased without compensate)\n"
@@ -629,4 +631,21 @@ TEST(Cli, WriteStrategiesIsShortForTheBdptParameter) {
         EXPECT_TRUE(fs::exists(dir / "s0_t2_unweighted.exr")) << how;
     }
     EXPECT_EQ(run("render " + scene + " --integrator path --write-strategies " + scratch("x").string() + " -q").code, 2);
+}
+
+TEST(Cli, WriteTechniquesWritesTheConnectionAndMergingImages) {
+    const fs::path dir = scratch("techniques");
+    fs::remove_all(dir);
+    CliRun r = run("render " + scenes + "/cornell-box.json --integrator path --write-techniques " + dir.string() + " -q");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("--write-techniques needs --integrator vcm or bpm"), std::string::npos) << r.err;
+    r = run("render " + scenes + "/cornell-box.json --integrator vcm --spp 2 --resolution 32x32 -o " + scratch("t.exr").string() +
+            " --write-techniques " + dir.string() + " -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    for (const char* f : {"connections.exr", "merging.exr"}) {
+        neumann::Diagnostics diag;
+        auto img = neumann::read_image((dir / f).string(), diag);
+        ASSERT_TRUE(img) << f << ": " << diag.to_string();
+        EXPECT_EQ(img->width, 32) << f;
+    }
 }

@@ -140,3 +140,45 @@ TEST(VcmAndSppm, EveryLightTypeAgreesWithBdpt) {
 
 }  // namespace
 }  // namespace neumann
+
+namespace neumann {
+namespace {
+
+TEST(VcmTechniques, ConnectionsAndMergingSumToTheImage) {
+    // write_techniques' two images: each MIS-weighted part of what every pixel got, so that they
+    // sum to the image; merging off leaves the merging image black.
+    auto scene = test::scene_from_json(test::small_cornell("area", false, 16));
+    ASSERT_TRUE(scene);
+    RenderOptions opt = test::options_for(scene);
+    opt.spp = 4;
+    opt.max_depth = 5;
+    auto total = [](const Image& im) {
+        double s = 0;
+        for (const Spectrum& p : im.pixels) s += p.average();
+        return s;
+    };
+    for (const auto& [name, merging] : std::vector<std::pair<std::string, bool>>{{"vcm", true}, {"vcm", false}, {"bpm", true}}) {
+        std::vector<std::pair<std::string, ParamValue>> values = {{"radius", 0.02f}};
+        if (name == "vcm") values.push_back({"merging", merging});
+        VcmIntegrator integ(params_of(name, values), name == "bpm");
+        Image connections, merged;
+        const RenderResult r = integ.render_with_techniques(*scene.scene, opt, connections, merged);
+        ASSERT_EQ(connections.pixels.size(), r.image.pixels.size());
+        for (size_t i = 0; i < r.image.pixels.size(); ++i)
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(connections.pixels[i][c] + merged.pixels[i][c], r.image.pixels[i][c],
+                            1e-4f * (1 + r.image.pixels[i][c]))
+                    << name << " pixel " << i;
+        const std::string what = name + (merging ? "" : " without merging");
+        // bpm's connections image holds the emitters seen directly or through delta bounces only.
+        EXPECT_GT(total(connections), 0.2 * total(r.image)) << what;
+        if (!merging) {
+            EXPECT_EQ(total(merged), 0) << what;
+        } else {
+            EXPECT_GT(total(merged), 0) << what;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace neumann

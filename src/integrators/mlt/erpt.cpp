@@ -79,6 +79,22 @@ RenderResult ErptIntegrator::render(const Scene& scene, const RenderOptions& opt
     return r;
 }
 
+// The deposit is estimated again by the resumed render (the same samples give the same value);
+// the counts of the passes before the checkpoint carry over.
+void ErptIntegrator::save_state(StateWriter& w) const {
+    Counts all;
+    for (const Counts& c : counts_) { all.proposed += c.proposed; all.accepted += c.accepted; all.chains += c.chains; }
+    w.tag("erpt");
+    w.put(deposit_);
+    w.put(all);
+}
+
+bool ErptIntegrator::load_state(StateReader& r) const {
+    if (!r.expect("erpt") || r.get<double>() != deposit_) return false;
+    counts_[0] = r.get<Counts>();
+    return r.ok();
+}
+
 Spectrum ErptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const {
     if (!(deposit_ > 0)) return {};
     const Scene& scene = ctx.scene;

@@ -22,6 +22,8 @@ class ErptIntegrator : public PixelIntegrator {
 
   protected:
     Spectrum sample_pixel(int x, int y, int index, Sampler& sampler, PixelContext& ctx) const override;
+    void save_state(StateWriter& w) const override;
+    bool load_state(StateReader& r) const override;
 
   private:
     int chain_length_;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "core/parallel.h"
+#include "core/state_io.h"
 #include "integrators/pass_planner.h"
 
 namespace neumann {
@@ -120,76 +121,132 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     if (options.layers.any()) result.warnings.push_back(std::string(name()) + " writes no extra layers (--aov)");
     std::vector<uint64_t> thread_rays(size_t(max_thread_index()) + 1, 0);
 
-    // Bootstrap: independent samples of every target, each from the stream keyed by its index.
     const int64_t N = cs.bootstrap;
-    std::vector<std::vector<float>> boot(size_t(T), std::vector<float>(size_t(N), 0.0f));
+    std::vector<double> boot_f(size_t(T), 0), boot_f2(size_t(T), 0);  // sums of f and f^2 of the bootstrap
+    std::vector<int> per_target;                                         // chains per target
+    std::vector<Chain> chains;
+    std::vector<std::vector<int64_t>> sums(static_cast<size_t>(T));    // splat sums per target
+    int spp_done = 0;
     std::atomic<bool> interrupted{false};
     std::atomic<uint64_t> boot_invalid{0};
-    constexpr int64_t chunk = 256;
-    const int64_t chunks_per_target = (N + chunk - 1) / chunk;
-    parallel_for(0, T * chunks_per_target, [&](int64_t c) {
-        if (interrupted.load(std::memory_order_relaxed)) return;
-        if (cancelled()) { interrupted.store(true); return; }
-        const int k = int(c / chunks_per_target);
-        const int64_t i0 = (c % chunks_per_target) * chunk, i1 = std::min(N, i0 + chunk);
-        PathSample sample;
-        uint64_t& rays = thread_rays[size_t(this_thread_index())];
-        for (int64_t i = i0; i < i1; ++i) {
-            MetropolisStreams streams(bootstrap_key(options.seed, k), uint64_t(i), cs.small);
-            streams.start();
-            sample.clear();
-            evaluate(scene, options, k, streams, sample, rays);
-            if (!std::isfinite(sample.f)) { boot_invalid.fetch_add(1); sample.f = 0; }
-            boot[size_t(k)][size_t(i)] = sample.f;
+
+    // A checkpoint's state, in this order: what the bootstrap gave, the chains, the sums.
+    auto save = [&] {
+        StateWriter w;
+        w.tag("markov-chains");
+        w.put(int32_t(spp_done));
+        w.put(N);
+        w.put_vector(boot_f);
+        w.put_vector(boot_f2);
+        w.put_vector(per_target);
+        for (const Chain& ch : chains) {
+            ch.streams->save(w);
+            w.put_vector(ch.current.contributions);
+            w.put(ch.current.f);
+            w.put(ch.current_weight);
+            w.put(ch.counts);
         }
-    });
-    if (interrupted.load()) {
-        result.cancelled = true;
-        result.image = Image(window.width(), window.height());
-        result.seconds = elapsed();
-        return result;
-    }
-    std::vector<double> boot_f(size_t(T), 0), boot_f2(size_t(T), 0), b(size_t(T), 0);
-    for (int k = 0; k < T; ++k) {
-        for (float f : boot[size_t(k)]) { boot_f[size_t(k)] += f; boot_f2[size_t(k)] += double(f) * f; }
-        b[size_t(k)] = boot_f[size_t(k)] / double(N);
-    }
+        for (const auto& v : sums) w.put_vector(v);
+        uint64_t rays = 0;
+        for (uint64_t r : thread_rays) rays += r;
+        w.put(rays);
+        options.checkpoint->write(w.take(), spp_done);
+    };
+    if (options.resume) {
+        StateReader r(*options.resume);
+        r.expect("markov-chains");
+        spp_done = r.get<int32_t>();
+        const bool same_bootstrap = r.get<int64_t>() == N;
+        r.get_vector(boot_f);
+        r.get_vector(boot_f2);
+        r.get_vector(per_target);
+        bool ok = r.ok() && same_bootstrap && boot_f.size() == size_t(T) && boot_f2.size() == size_t(T) &&
+                  per_target.size() == size_t(T);
+        for (int k = 0; ok && k < T; ++k)
+            for (int j = 0; ok && j < per_target[size_t(k)]; ++j) {
+                Chain& ch = chains.emplace_back();
+                ch.target = k;
+                ch.streams = std::make_unique<MetropolisStreams>(0, 0, cs.small);
+                ok = ch.streams->load(r) && r.get_vector(ch.current.contributions);
+                ch.current.f = r.get<float>();
+                ch.current_weight = r.get<double>();
+                ch.counts = r.get<ChainCounters>();
+                ok = ok && r.ok();
+            }
+        for (int k = 0; ok && k < T; ++k) ok = r.get_vector(sums[size_t(k)]) && (sums[size_t(k)].empty() || sums[size_t(k)].size() == size_t(A) * 3);
+        thread_rays[0] = r.get<uint64_t>();
+        if (!ok || !r.ok() || !r.at_end() || spp_done < 0) {
+            result.error = "the checkpoint's state does not fit this render";
+            result.image = Image(window.width(), window.height());
+            return result;
+        }
+    } else {
+        // Bootstrap: independent samples of every target, each from the stream keyed by its index.
+    // Bootstrap: independent samples of every target, each from the stream keyed by its index.
+        std::vector<std::vector<float>> boot(size_t(T), std::vector<float>(size_t(N), 0.0f));
+        constexpr int64_t chunk = 256;
+        const int64_t chunks_per_target = (N + chunk - 1) / chunk;
+        parallel_for(0, T * chunks_per_target, [&](int64_t c) {
+            if (interrupted.load(std::memory_order_relaxed)) return;
+            if (cancelled()) { interrupted.store(true); return; }
+            const int k = int(c / chunks_per_target);
+            const int64_t i0 = (c % chunks_per_target) * chunk, i1 = std::min(N, i0 + chunk);
+            PathSample sample;
+            uint64_t& rays = thread_rays[size_t(this_thread_index())];
+            for (int64_t i = i0; i < i1; ++i) {
+                MetropolisStreams streams(bootstrap_key(options.seed, k), uint64_t(i), cs.small);
+                streams.start();
+                sample.clear();
+                evaluate(scene, options, k, streams, sample, rays);
+                if (!std::isfinite(sample.f)) { boot_invalid.fetch_add(1); sample.f = 0; }
+                boot[size_t(k)][size_t(i)] = sample.f;
+            }
+        });
+        if (interrupted.load()) {
+            result.cancelled = true;
+            result.image = Image(window.width(), window.height());
+            result.seconds = elapsed();
+            return result;
+        }
+        std::vector<double> b(size_t(T), 0);
+        for (int k = 0; k < T; ++k) {
+            for (float f : boot[size_t(k)]) { boot_f[size_t(k)] += f; boot_f2[size_t(k)] += double(f) * f; }
+            b[size_t(k)] = boot_f[size_t(k)] / double(N);
+        }
 
-    // Chains per target, each starting from a bootstrap sample chosen in proportion to its f, so
-    // that a chain starts close to its stationary distribution.
-    const std::vector<int> per_target = allocate_chains(b, cs.chains);
-    std::vector<Chain> chains;
-    for (int k = 0; k < T; ++k)
-        for (int j = 0; j < per_target[size_t(k)]; ++j) chains.emplace_back().target = k;
+        // Chains per target, each starting from a bootstrap sample chosen in proportion to its f, so
+        // that a chain starts close to its stationary distribution.
+        per_target = allocate_chains(b, cs.chains);
+        for (int k = 0; k < T; ++k)
+            for (int j = 0; j < per_target[size_t(k)]; ++j) chains.emplace_back().target = k;
+        std::vector<std::vector<double>> cdf(static_cast<size_t>(T));
+        for (int k = 0; k < T; ++k) {
+            if (per_target[size_t(k)] == 0) continue;
+            std::vector<double>& c = cdf[size_t(k)];
+            c.resize(size_t(N));
+            double run = 0;
+            for (int64_t i = 0; i < N; ++i) c[size_t(i)] = run += boot[size_t(k)][size_t(i)];
+        }
+        parallel_for(0, int64_t(chains.size()), [&](int64_t j) {
+            Chain& ch = chains[size_t(j)];
+            const std::vector<double>& c = cdf[size_t(ch.target)];
+            Pcg32 pick = Pcg32::stream(options.seed, uint64_t(j), 0x7374617274ull);
+            const double u = pick.next_double() * c.back();
+            const int64_t i = std::min<int64_t>(N - 1, std::upper_bound(c.begin(), c.end(), u) - c.begin());
+            ch.streams = std::make_unique<MetropolisStreams>(bootstrap_key(options.seed, ch.target), uint64_t(i), cs.small);
+            ch.streams->start();
+            evaluate(scene, options, ch.target, *ch.streams, ch.current, thread_rays[size_t(this_thread_index())]);
+            if (!std::isfinite(ch.current.f)) ch.current.clear();
+            ch.streams->accept();
+            ch.streams->rekey(chain_key(options.seed), uint64_t(j));
+        });
+        boot.clear();
+        cdf.clear();
+        for (int k = 0; k < T; ++k)
+            if (per_target[size_t(k)] > 0) sums[size_t(k)].assign(size_t(A) * 3, 0);
+    }
     const int64_t C = int64_t(chains.size());
-    std::vector<std::vector<double>> cdf(static_cast<size_t>(T));
-    for (int k = 0; k < T; ++k) {
-        if (per_target[size_t(k)] == 0) continue;
-        std::vector<double>& c = cdf[size_t(k)];
-        c.resize(size_t(N));
-        double run = 0;
-        for (int64_t i = 0; i < N; ++i) c[size_t(i)] = run += boot[size_t(k)][size_t(i)];
-    }
-    parallel_for(0, C, [&](int64_t j) {
-        Chain& ch = chains[size_t(j)];
-        const std::vector<double>& c = cdf[size_t(ch.target)];
-        Pcg32 pick = Pcg32::stream(options.seed, uint64_t(j), 0x7374617274ull);
-        const double u = pick.next_double() * c.back();
-        const int64_t i = std::min<int64_t>(N - 1, std::upper_bound(c.begin(), c.end(), u) - c.begin());
-        ch.streams = std::make_unique<MetropolisStreams>(bootstrap_key(options.seed, ch.target), uint64_t(i), cs.small);
-        ch.streams->start();
-        evaluate(scene, options, ch.target, *ch.streams, ch.current, thread_rays[size_t(this_thread_index())]);
-        if (!std::isfinite(ch.current.f)) ch.current.clear();
-        ch.streams->accept();
-        ch.streams->rekey(chain_key(options.seed), uint64_t(j));
-    });
-    boot.clear();
-    cdf.clear();
 
-    // The splat sums, one set per target (they are scaled by their own b at the end).
-    std::vector<std::vector<int64_t>> sums(static_cast<size_t>(T));
-    for (int k = 0; k < T; ++k)
-        if (per_target[size_t(k)] > 0) sums[size_t(k)].assign(size_t(A) * 3, 0);
     auto splat_into = [&](std::vector<std::vector<int64_t>>& into, const PathSample& s, double weight, int k) {
         if (!(weight > 0) || !(s.f > 0)) return;
         int64_t* acc = into[size_t(k)].data();
@@ -252,7 +309,7 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     };
 
     PassPlanner planner(options, 4096);
-    int spp_done = 0;
+    double last_checkpoint_s = 0;
     if (C == 0) spp_done = planner.unbounded() ? 1 : planner.target();  // nothing to see: a black image
     std::vector<std::vector<int64_t>> saved;
     while (C > 0) {
@@ -325,9 +382,14 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
         planner.finished(n, std::chrono::duration<double>(clock::now() - pass_start).count());
         const RenderProgress p = make_progress(options, elapsed(), spp_done, spp_done, double(A), {});
         if (options.progress) options.progress(p);
+        if (options.checkpoint && options.checkpoint->every_s > 0 && elapsed() - last_checkpoint_s >= options.checkpoint->every_s) {
+            save();
+            last_checkpoint_s = elapsed();
+        }
         if (options.pass_finished) options.pass_finished(p, develop);
     }
 
+    if (options.checkpoint) save();  // at the end, and after Ctrl-C (the finished passes)
     result.image = develop();
     result.spp = spp_done;
     result.seconds = elapsed();

@@ -21,6 +21,7 @@ struct PhotonMappingIntegrator::Maps {
     PhotonMap global, caustic;
     float radius = 0;
     double build_ms = 0;
+    bool built = false;  // by the first pass of this render (a resumed render's first is not pass 0)
 };
 
 ParamSpec PhotonMappingIntegrator::params() {
@@ -60,8 +61,9 @@ RenderResult PhotonMappingIntegrator::render(const Scene& scene, const RenderOpt
 }
 
 void PhotonMappingIntegrator::begin_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const {
-    if (pass.index > 0) return;  // the maps serve every pass
     Maps& m = *maps_;
+    if (m.built) return;  // the maps serve every pass
+    m.built = true;
     const int64_t pixels = int64_t(scene.camera.width()) * scene.camera.height();
     m.radius = radius_ > 0 ? radius_ : 4 * auto_photon_radius(scene);
     PhotonTracing t;

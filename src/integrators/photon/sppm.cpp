@@ -246,6 +246,30 @@ void SppmIntegrator::end_pass(const Scene&, const RenderOptions&, const PassInfo
     ++st.iterations;
 }
 
+void SppmIntegrator::save_state(StateWriter& w) const {
+    const State& st = *state_;
+    w.tag(fixed_ ? "ppm" : "sppm");
+    w.put_vector(st.stats);
+    w.put(st.paths_traced);
+    w.put(st.photons_stored);
+    w.put(st.photon_rays);
+    w.put(st.build_ms);
+    w.put(int32_t(st.iterations));
+}
+
+bool SppmIntegrator::load_state(StateReader& r) const {
+    State& st = *state_;
+    std::vector<PixelStats> stats;
+    if (!r.expect(fixed_ ? "ppm" : "sppm") || !r.get_vector(stats) || stats.size() != st.stats.size()) return false;
+    st.stats = std::move(stats);
+    st.paths_traced = r.get<int64_t>();
+    st.photons_stored = r.get<uint64_t>();
+    st.photon_rays = r.get<uint64_t>();
+    st.build_ms = r.get<double>();
+    st.iterations = r.get<int32_t>();
+    return r.ok();
+}
+
 std::string SppmIntegrator::pass_status() const {
     if (!state_) return {};
     float r_max = 0;

@@ -1,11 +1,14 @@
 #include "integrators/vcm/vcm.h"
 
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <fmt/format.h>
 
 #include "core/parallel.h"
+#include "film/film.h"
 #include "film/filter.h"
+#include "film/io/image_io.h"
 #include "integrators/direct_light.h"
 #include "integrators/photon/photon.h"
 #include "integrators/photon/sppm.h"
@@ -113,7 +116,20 @@ struct VcmIntegrator::State {
 ParamSpec VcmIntegrator::bpm_params() {
     return {float_param("radius", 0, 0, infinity,
                         "initial merging radius in scene units (0 = two pixel widths at the camera's look-at distance)"),
-            float_param("alpha", 0.75f, 1e-3f, 1, "radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed")};
+            float_param("alpha", 0.75f, 1e-3f, 1, "radius reduction: r_i = r_0 i^((alpha - 1) / 2); 1 keeps it fixed"),
+            string_param("write_techniques", "", "folder to write connections.exr and merging.exr into, the image's two parts (\"\" = none)")};
+}
+
+// The image's parts by technique: splat targets 1 (camera-side connections, at the pixel), 2 (light
+// tracing, where it lands) and 3 (merging, at the pixel).
+struct VcmIntegrator::TechniqueFilms {
+    Film camera_side, light_tracing, merging;
+    TechniqueFilms(int w, int h) : camera_side(w, h), light_tracing(w, h), merging(w, h) {}
+};
+
+std::vector<Film*> VcmIntegrator::extra_splat_films() const {
+    if (!technique_films_) return {};
+    return {&technique_films_->camera_side, &technique_films_->light_tracing, &technique_films_->merging};
 }
 
 ParamSpec VcmIntegrator::params() {
@@ -125,9 +141,39 @@ ParamSpec VcmIntegrator::params() {
 
 VcmIntegrator::VcmIntegrator(const ParamSet& p, bool bpm)
     : radius_(p.get_float("radius")), alpha_(p.get_float("alpha")),
-      connect_(bpm ? false : p.get_bool("connections")), merge_(bpm ? true : p.get_bool("merging")), bpm_(bpm) {}
+      connect_(bpm ? false : p.get_bool("connections")), merge_(bpm ? true : p.get_bool("merging")), bpm_(bpm),
+      write_techniques_dir_(p.get_string("write_techniques")) {}
+
+RenderResult VcmIntegrator::render_with_techniques(const Scene& scene, const RenderOptions& options, Image& connections,
+                                                   Image& merging) const {
+    const CropWindow window = render_window(options.crop, scene.camera.width(), scene.camera.height());
+    TechniqueFilms films(window.width(), window.height());
+    technique_films_ = &films;
+    RenderOptions plain = options;
+    RenderResult r = render_image(scene, plain);
+    technique_films_ = nullptr;
+    const double spp = std::max(r.spp, 1);
+    connections = films.camera_side.develop(spp);
+    const Image lt = films.light_tracing.develop(light_splat_samples(scene, options, std::max(r.spp, 1)));
+    for (size_t i = 0; i < connections.pixels.size(); ++i) connections.pixels[i] += lt.pixels[i];
+    merging = films.merging.develop(spp);
+    return r;
+}
 
 RenderResult VcmIntegrator::render(const Scene& scene, const RenderOptions& options) const {
+    if (write_techniques_dir_.empty()) return render_image(scene, options);
+    Image connections, merging;
+    RenderResult r = render_with_techniques(scene, options, connections, merging);
+    std::error_code ec;
+    std::filesystem::create_directories(write_techniques_dir_, ec);
+    std::string err;
+    if (!write_image(write_techniques_dir_ + "/connections.exr", connections, err) ||
+        !write_image(write_techniques_dir_ + "/merging.exr", merging, err))
+        r.warnings.push_back(err);
+    return r;
+}
+
+RenderResult VcmIntegrator::render_image(const Scene& scene, const RenderOptions& options) const {
     State st;
     st.window = render_window(options.crop, scene.camera.width(), scene.camera.height());
     st.light_paths = int64_t(st.window.width()) * st.window.height();
@@ -154,6 +200,7 @@ void VcmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options,
     const int max_segments = options.max_depth + 1;
     const float mis_vm = st.mis_vm, mis_vc = st.mis_vc;
     const bool drop_vm = test_hooks.drop_vm_in_dvc;
+    Spectrum L_merged;  // merging's share of L (the rest is the connections')
 
     // Light subpaths, in chunks traced in parallel and joined in path order.
     constexpr int64_t per_chunk = 1024;
@@ -270,6 +317,7 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
     RngStream rng{Pcg32::stream(hash_combine(options.seed, 0x76636d63616d6572ull), path, uint64_t(uint32_t(index)))};
     const float mis_vm = st.mis_vm, mis_vc = st.mis_vc;
     const bool drop_vm = test_hooks.drop_vm_in_dvc;
+    Spectrum L_merged;  // merging's share of L (the rest is the connections')
 
     // ---- light tracing: the light path's vertices joined to the lens (t = 1)
     if (connect_) {
@@ -293,6 +341,7 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
             Ray shadow = spawn_ray_to(v->hit.as_hit(), cs->p_lens);
             if (scene.occluded(shadow)) continue;
             ctx.splats.add(cs->raster, L);
+            if (technique_films_) ctx.splats.add(cs->raster, L, 2);
         }
     }
 
@@ -436,7 +485,9 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
                     const float w_camera = mul(m.dvcm, mis_vc) + mul(m.dvm, mis(cam_rev));
                     sum += f * v.beta / (w_light + 1 + w_camera);
                 });
-                L += beta * sum * (st.vm_normalization * test_hooks.merge_scale);
+                const Spectrum merged = beta * sum * (st.vm_normalization * test_hooks.merge_scale);
+                L += merged;
+                L_merged += merged;
             }
         }
 
@@ -464,7 +515,29 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
         ray = spawn_ray(hit, bs->wi);
         ++ctx.counters.rays;
     }
+    if (technique_films_) {
+        const Vec2f centre{float(x) + 0.5f, float(y) + 0.5f};
+        ctx.splats.add(centre, L - L_merged, 1);
+        ctx.splats.add(centre, L_merged, 3);
+    }
     return L;
+}
+
+// The light vertices and the grid are made anew every iteration from (seed, iteration): only the
+// counters carry over.
+void VcmIntegrator::save_state(StateWriter& w) const {
+    w.tag(bpm_ ? "bpm" : "vcm");
+    w.put(int32_t(state_->iterations));
+    w.put(state_->light_rays);
+    w.put(state_->build_ms);
+}
+
+bool VcmIntegrator::load_state(StateReader& r) const {
+    if (!r.expect(bpm_ ? "bpm" : "vcm")) return false;
+    state_->iterations = r.get<int32_t>();
+    state_->light_rays = r.get<uint64_t>();
+    state_->build_ms = r.get<double>();
+    return r.ok();
 }
 
 std::string VcmIntegrator::pass_status() const {

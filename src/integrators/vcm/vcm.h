@@ -30,6 +30,11 @@ class VcmIntegrator : public PixelIntegrator {
 
     RenderResult render(const Scene& scene, const RenderOptions& options) const override;
     const char* name() const override { return bpm_ ? "bpm" : "vcm"; }
+    /// Renders and returns the image's two parts as well: what the connections gave (light
+    /// tracing, next-event estimation, emitters hit, vertex connections) and what merging gave,
+    /// each MIS-weighted, so that they sum to the image.
+    RenderResult render_with_techniques(const Scene& scene, const RenderOptions& options, Image& connections,
+                                        Image& merging) const;
 
     VcmTestHooks test_hooks;
 
@@ -38,11 +43,18 @@ class VcmIntegrator : public PixelIntegrator {
     void begin_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const override;
     int max_pass_samples() const override { return 1; }
     std::string pass_status() const override;
+    std::vector<Film*> extra_splat_films() const override;
+    void save_state(StateWriter& w) const override;
+    bool load_state(StateReader& r) const override;
 
   private:
+    RenderResult render_image(const Scene& scene, const RenderOptions& options) const;
     struct State;
+    struct TechniqueFilms;
     float radius_, alpha_;
     bool connect_, merge_, bpm_;
+    std::string write_techniques_dir_;  // "" = none
+    mutable TechniqueFilms* technique_films_ = nullptr;  // during render_with_techniques only
     mutable State* state_ = nullptr;  // the render under way (render() is not re-entrant)
 };
 
