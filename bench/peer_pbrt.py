@@ -2,7 +2,7 @@
 """neumann against pbrt-v4 (github.com/mmp/pbrt-v4) on the classic Cornell box, both renderers
 timed in the same run. Standard library only.
 
-Usage: bench/peer_pbrt.py --pbrt PATH [--build build] [--methods path,sppm,mlt]
+Usage: bench/peer_pbrt.py --pbrt PATH [--build build] [--methods path,sppm,mlt | mlt=mmlt,...]
          [--spp path=8,sppm=16,mlt=16 | 16] [--max-depth 8] [--threads 2] [--repeat 1]
          [--mlt-bootstrap 100000] [--keep DIR]
 
@@ -20,9 +20,15 @@ the same scene, for neumann (bench/scenes/README.md). Each method is a pair PBRT
                two pixel widths at the look-at distance; pbrt-v4's default is 1 scene unit, half
                the box); pbrt's --spp is its iteration count, as neumann's --spp is for sppm.
   mlt=pssmlt   `Integrator "mlt"` with maxdepth D, `mutationsperpixel` N and `bootstrapsamples`
-               (--mlt-bootstrap, pbrt-v4's default 100000); neumann `--spp N`. Where neumann's
-               pssmlt declares a parameter named like bootstrap... or chains, it gets pbrt's values.
+               (--mlt-bootstrap, pbrt-v4's default 100000) and `chains` 1000 (its default);
+               neumann `--spp N`. Where neumann's integrator declares a parameter named like
+               bootstrap..., chains, p_large, small_step or sigma, it gets pbrt-v4's value (large
+               step probability 0.3, Gaussian small steps of sigma 0.01). pbrt-v4's mlt is
+               multiplexed MLT (one BDPT strategy per mutation, picked by the chain), so
+               `mlt=mmlt` is the like-for-like pair where neumann has `mmlt`; `pssmlt` evaluates
+               every strategy per mutation.
 
+--methods takes PBRT or PBRT=NEUMANN items (e.g. path,sppm,mlt=mmlt).
 The Integrator statement of the .pbrt file is replaced in a per-run copy of it. A pair whose
 neumann integrator is not listed by `neumann info --integrators` is skipped with a note. Both
 renderers write PFM (pbrt-v4 picks the format from --outfile's extension).
@@ -47,9 +53,13 @@ import hdr_images  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PBRT_SCENE = os.path.join(ROOT, "bench", "scenes", "pbrt-cornell-box.pbrt")
 NEUMANN_SCENE = os.path.join(ROOT, "bench", "scenes", "pbrt-cornell-box.json")
-PAIRS = {"path": "path", "sppm": "sppm", "mlt": "pssmlt"}  # pbrt-v4 integrator -> neumann integrator
+# pbrt-v4 integrator -> neumann integrator (the default pair; --methods PBRT=NEUMANN picks another)
+PAIRS = {"path": "path", "sppm": "sppm", "mlt": "pssmlt"}
 PBRT_DEFAULT_BOOTSTRAP = 100000
 PBRT_DEFAULT_CHAINS = 1000
+# pbrt-v4's mlt mutations (its defaults): large steps with probability 0.3, small steps Gaussian
+# with sigma 0.01; given to neumann's pssmlt under the names it declares, where it has them.
+PBRT_MLT_MUTATION = {"p_large": 0.3, "small_step": "gaussian", "sigma": 0.01}
 # Integrator "name" followed by any number of "type name" [ values ] parameters.
 INTEGRATOR_RE = re.compile(r'^[ \t]*Integrator[ \t]+"[^"]*"(?:\s+"[^"]*"\s*\[[^\]]*\])*', re.M)
 
@@ -176,7 +186,10 @@ def main():
                                  epilog="\n".join(__doc__.splitlines()[1:]))
     ap.add_argument("--pbrt", help="the pbrt-v4 executable (see above for how to build it)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"), help="neumann build folder")
-    ap.add_argument("--methods", default="path,sppm,mlt", help="comma-separated: " + ", ".join(PAIRS))
+    ap.add_argument("--methods", default="path,sppm,mlt",
+                    help="comma-separated pbrt-v4 methods (" + ", ".join(PAIRS) + "), each optionally "
+                         "=NEUMANN_INTEGRATOR, e.g. mlt=mmlt; defaults: "
+                         + ", ".join(f"{k}={v}" for k, v in PAIRS.items()))
     ap.add_argument("--spp", default="path=8,sppm=16,mlt=16",
                     help="N for every method, or METHOD=N,...: samples per pixel, iterations (sppm), "
                          "mutations per pixel (mlt)")
@@ -199,20 +212,23 @@ def main():
         sys.exit(f"neumann not found at {exe} (build it, or pass --build DIR)")
 
     known = integrator_params(exe)
-    methods = []
-    for m in (x.strip() for x in a.methods.split(",")):
-        if not m:
+    methods = []  # (pbrt-v4 method, neumann integrator)
+    for item in (x.strip() for x in a.methods.split(",")):
+        if not item:
             continue
+        m, _, integ = (x.strip() for x in item.partition("="))
         if m not in PAIRS:
-            sys.exit(f"--methods: unknown method '{m}' (known: {', '.join(PAIRS)})")
-        if PAIRS[m] not in known:
-            print(f"note: skipping {m}={PAIRS[m]}: neumann has no '{PAIRS[m]}' integrator "
+            sys.exit(f"--methods: unknown pbrt-v4 method '{m}' (known: {', '.join(PAIRS)})")
+        integ = integ or PAIRS[m]
+        if integ not in known:
+            print(f"note: skipping {m}={integ}: neumann has no '{integ}' integrator "
                   f"(it has {', '.join(sorted(known))})")
             continue
-        methods.append(m)
+        if (m, integ) not in methods:
+            methods.append((m, integ))
     if not methods:
         sys.exit("no method pair left to run")
-    spp = per_method(a.spp, methods)
+    spp = per_method(a.spp, sorted({m for m, _ in methods}))
 
     (w, h), radius = scene_camera(NEUMANN_SCENE)
     with open(PBRT_SCENE) as f:
@@ -226,8 +242,8 @@ def main():
     print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
 
     rows, chans = [], []
-    for m in methods:
-        integ, n = PAIRS[m], spp[m]
+    for m, integ in methods:
+        n = spp[m]
         nm_params = []
         photons, bootstrap, chains = 0, a.mlt_bootstrap, PBRT_DEFAULT_CHAINS
         if m == "sppm":
@@ -240,9 +256,11 @@ def main():
                     nm_params.append((name, bootstrap))
                 elif name in ("chains", "n_chains", "num_chains"):
                     nm_params.append((name, chains))
-        pb_scene = os.path.join(work, f"pbrt-cornell-box.{m}.pbrt")
+                elif name in PBRT_MLT_MUTATION:
+                    nm_params.append((name, PBRT_MLT_MUTATION[name]))
+        pb_scene = os.path.join(work, f"pbrt-cornell-box.{m}-{integ}.pbrt")
         write_pbrt_scene(pbrt_text, pbrt_integrator(m, a.max_depth, n, photons, radius, bootstrap, chains), pb_scene)
-        pb_out = os.path.join(work, f"pbrt_{m}.pfm")
+        pb_out = os.path.join(work, f"pbrt_{m}-{integ}.pfm")
         nm_out = os.path.join(work, f"neumann_{integ}.pfm")
         pb, nm = [], []
         for _ in range(a.repeat):
