@@ -625,6 +625,7 @@ TEST(ImageIo, CoverageIsTheAlphaChannelOrElseTheLuminance) {
     EXPECT_FLOAT_EQ(h->at(0, 0).r, Spectrum(0.2f, 0.6f, 0.9f).luminance());
 }
 
+#include <ImfStringAttribute.h>
 #include "io/exr_channels.h"
 
 TEST(ExrLayers, ExtraChannelsAndTheCropWindowReadBackWithOpenExr) {
@@ -673,4 +674,27 @@ TEST(ExrLayers, ExtraChannelsAndTheCropWindowReadBackWithOpenExr) {
     std::string error;
     EXPECT_FALSE(neumann::write_image(::testing::TempDir() + "wrong.exr", img, error, opt));
     EXPECT_NE(error.find("channel 'A' has 2 values for 6 pixels"), std::string::npos) << error;
+}
+
+TEST(ExrLayers, StringAttributesReadBackWithOpenExr) {
+    neumann::Image img(2, 2, neumann::Spectrum(0.5f));
+    neumann::ImageWriteOptions opt;
+    opt.attributes = {{"neumann:spp", "12"}, {"neumann:seconds", "3.5"}};
+    const std::string path = ::testing::TempDir() + "attributes.exr";
+    std::string error;
+    ASSERT_TRUE(neumann::write_image(path, img, error, opt)) << error;
+    Imf::InputFile file(path.c_str());
+    const auto* spp = file.header().findTypedAttribute<Imf::StringAttribute>("neumann:spp");
+    const auto* sec = file.header().findTypedAttribute<Imf::StringAttribute>("neumann:seconds");
+    ASSERT_TRUE(spp && sec);
+    EXPECT_EQ(spp->value(), "12");
+    EXPECT_EQ(sec->value(), "3.5");
+    // The other formats ignore them; in memory the bytes are those of the file.
+    std::string bytes;
+    ASSERT_TRUE(neumann::encode_image(img, "exr", bytes, error, opt)) << error;
+    std::string read_error;
+    EXPECT_EQ(bytes, neumann::read_whole_file(path, read_error).value_or(""));
+    ASSERT_TRUE(neumann::write_image(::testing::TempDir() + "attributes.pfm", img, error, opt)) << error;
+    EXPECT_FALSE(neumann::encode_image(img, "tiff", bytes, error));
+    EXPECT_NE(error.find("tiff"), std::string::npos);
 }

@@ -8,6 +8,7 @@
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
 #include <ImfStdIO.h>
+#include <ImfStringAttribute.h>
 #include <Iex.h>
 #include <cstring>
 #include <exception>
@@ -109,6 +110,7 @@ bool encode_exr(const Image& img, const ImageWriteOptions& options, std::string&
                                          : data;
         Imf::Header header(display, data);
         header.compression() = Imf::ZIP_COMPRESSION;
+        for (const auto& [name, value] : options.attributes) header.insert(name, Imf::StringAttribute(value));
         const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
         for (const char* n : {"R", "G", "B"}) header.channels().insert(n, Imf::Channel(type));
         std::vector<Imath::half> halves;

@@ -110,6 +110,16 @@ std::optional<Image> read_image_coverage(const std::string& path, Diagnostics& d
     return read_any(path, Decode::Coverage, diag);
 }
 
+bool encode_image(const Image& img, std::string_view ext, std::string& bytes, std::string& error,
+                  const ImageWriteOptions& options) {
+    if (ext == "exr") return detail::encode_exr(img, options, bytes, error);
+    if (ext == "pfm") return detail::encode_pfm(img, bytes, error);
+    if (ext == "hdr") return detail::encode_rgbe(img, bytes, error);
+    if (ext == "png") return detail::encode_png(img, bytes, error);
+    error = "unsupported image format '." + std::string(ext) + "'";
+    return false;
+}
+
 bool write_image(const std::string& path, const Image& img, std::string& error, const ImageWriteOptions& options) {
     if (img.width <= 0 || img.height <= 0 || img.pixels.size() != size_t(img.width) * size_t(img.height)) {
         error = "cannot write image '" + resolved_path(path) + "': invalid image size " + std::to_string(img.width) + "x" +
@@ -124,17 +134,13 @@ bool write_image(const std::string& path, const Image& img, std::string& error, 
                 return false;
             }
     const std::string ext = lower_extension(path);
-    std::string bytes, why;
-    bool ok;
-    if (ext == "exr") ok = detail::encode_exr(img, options, bytes, why);
-    else if (ext == "pfm") ok = detail::encode_pfm(img, bytes, why);
-    else if (ext == "hdr") ok = detail::encode_rgbe(img, bytes, why);
-    else if (ext == "png") ok = detail::encode_png(img, bytes, why);
-    else {
+    if (ext != "exr" && ext != "pfm" && ext != "hdr" && ext != "png") {
         error = "cannot write image '" + resolved_path(path) + "': unsupported output format '" +
                 (ext.empty() ? std::string("(no extension)") : "." + ext) + "' (supported: .exr, .pfm, .hdr, .png)";
         return false;
     }
+    std::string bytes, why;
+    const bool ok = encode_image(img, ext, bytes, why, options);
     if (!ok) {
         error = "cannot write image '" + resolved_path(path) + "': " + why;
         return false;

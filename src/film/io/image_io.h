@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 #include "core/diagnostics.h"
 #include "core/image.h"
@@ -31,6 +32,9 @@ struct ImageWriteOptions {
     int display_width = 0, display_height = 0, data_x = 0, data_y = 0;
     // EXR only: more channels beside R, G, B, each of the image's size (A, albedo.R, Z, ...).
     const std::vector<ImageChannel>* channels = nullptr;
+    // EXR only: string attributes added to the header (name, value), e.g. the samples and time of
+    // a partial image. The other formats have no metadata and ignore them.
+    std::vector<std::pair<std::string, std::string>> attributes;
 };
 
 /// Writes by extension: .exr (half or float RGB and options.channels, ZIP), .pfm (float RGB), .hdr (RLE RGBE),
@@ -40,6 +44,11 @@ struct ImageWriteOptions {
 /// message naming the path on failure.
 bool write_image(const std::string& path, const Image& img, std::string& error,
                  const ImageWriteOptions& options = {});
+
+/// Encodes in memory as write_image would write to a file of that extension ("exr", "pfm", "hdr",
+/// "png"; for PNG the values must already be display-referred). False with a message on failure.
+bool encode_image(const Image& img, std::string_view ext, std::string& bytes, std::string& error,
+                  const ImageWriteOptions& options = {});
 
 /// Decodes an image held in memory; ext is the format's extension ("exr", "png", ...).
 /// srgb_decode applies to 8-bit formats only. On failure returns nullopt and sets error.
