@@ -102,6 +102,12 @@ int run_command(int argc, char** argv) {
     render->add_option("--write-strategies", args.write_strategies,
                        "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder "
                        "(--param write_strategies=DIR)");
+    render->add_option("--reference", args.reference, "Reference image (linear: .exr, .pfm, .hdr) for --error-log");
+    render->add_option("--error-log", args.error_log,
+                       "CSV of relMSE and MAPE against --reference after every pass (pass, spp, seconds, relmse, mape)");
+    render->add_option("--write-partial-images", args.partial_every_s,
+                       "Write the output image every SECONDS during the render (between passes)")
+        ->check(positive_number("--write-partial-images must be a number of seconds > 0", "SECONDS > 0"));
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
     bool fp_traps = false;
     render->add_flag("--fp-traps", fp_traps,

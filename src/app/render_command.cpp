@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "app/progress_bar.h"
+#include "app/render_observers.h"
 #include "core/parallel.h"
 #include "film/io/image_io.h"
 #include "film/tonemap.h"
@@ -282,6 +283,21 @@ int run_render(const RenderArgs& args) {
         }
         params->set("write_strategies", *args.write_strategies);
     }
+    ImageWriteOptions write_options;
+    if (cropped) {
+        // EXR keeps where the crop sits: its data window inside the full display window.
+        write_options.display_width = full_w;
+        write_options.display_height = full_h;
+        write_options.data_x = crop.x0;
+        write_options.data_y = crop.y0;
+    }
+    RenderObservers observers;
+    const CropWindow rendered = render_window(crop, full_w, full_h);
+    if (!observers.setup(args, {output, ext, s.exposure, s.tonemap, write_options}, rendered.width(), rendered.height(), io_error)) {
+        print_error(io_error);
+        return 2;
+    }
+    opt.pass_finished = observers.hook();
     auto integrator = entry->make(*params);
     ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
@@ -290,6 +306,7 @@ int run_render(const RenderArgs& args) {
     if (args.rendering) args.rendering->store(true);
     RenderResult result = integrator->render(*scene, opt);
     bar.finish();
+    if (result.spp > 0 && !observers.finish(result, result.warnings, io_error)) { print_error(io_error); return 1; }
     for (const std::string& w : result.warnings) std::fprintf(stderr, "neumann: warning: %s\n", w.c_str());
     if (result.cancelled && result.spp == 0) {
         // Nothing finished: an image of zeros would only replace whatever the user has.
@@ -300,14 +317,6 @@ int run_render(const RenderArgs& args) {
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
     const Image out_image = ext == ".png" ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
-    ImageWriteOptions write_options;
-    if (cropped) {
-        // EXR keeps where the crop sits: its data window inside the full display window.
-        write_options.display_width = full_w;
-        write_options.display_height = full_h;
-        write_options.data_x = crop.x0;
-        write_options.data_y = crop.y0;
-    }
     if (!result.layers.empty()) write_options.channels = &result.layers;
     if (!write_image(output, out_image, io_error, write_options)) { print_error(io_error); return 1; }
 

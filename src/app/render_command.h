@@ -17,6 +17,8 @@ struct RenderArgs {
     std::optional<uint64_t> seed;
     std::vector<std::string> params;  // NAME=VALUE, checked against the integrator's declaration
     std::optional<double> time_s, clamp;
+    std::optional<std::string> reference, error_log;  // errors against a reference after every pass
+    std::optional<double> partial_every_s;            // --write-partial-images SECONDS
     bool quiet = false;
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
     std::atomic<bool>* rendering = nullptr;      // set once loading is over and rendering begins
