@@ -1,7 +1,5 @@
 #include "app/error_log.h"
 
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "app/atomic_file.h"
 #include "core/read_file.h"
 #include "film/image_metrics.h"
 #include "film/io/image_io.h"
@@ -99,23 +98,7 @@ bool ErrorLog::finish(const Image& final_image, int spp, double seconds, std::st
     last.mape = m;
     std::string text = std::string(error_log_header) + "\n";
     for (const ErrorRow& r : rows_) text += format_row(r);
-    const std::string tmp = path_ + ".tmp." + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << text;
-        if (!out.good()) {
-            error = "cannot write the error log '" + path_ + "'";
-            return false;
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path_, ec);
-    if (ec) {
-        error = "cannot rename '" + tmp + "' to '" + path_ + "': " + ec.message();
-        std::filesystem::remove(tmp, ec);
-        return false;
-    }
-    return true;
+    return write_file_atomically(path_, text, error);
 }
 
 }  // namespace neumann

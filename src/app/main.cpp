@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 
+#include "app/compare_command.h"
 #include "app/fatal_error.h"
 #include "app/render_command.h"
 #include "core/fp_traps.h"
@@ -120,6 +121,9 @@ int run_command(int argc, char** argv) {
     info->add_flag("--integrators", info_args.integrators, "List every integrator with its parameters, types, defaults and ranges");
     info->add_option("--accel", info_args.accel, "Acceleration structure to build and time");
 
+    CompareArgs compare_args;
+    auto* compare = add_compare_command(app, compare_args);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -136,6 +140,11 @@ int run_command(int argc, char** argv) {
         return run_render(args);
     }
     if (*info) return run_info(info_args);
+    if (*compare) {
+        compare_args.cancel = &g_cancel;
+        compare_args.rendering = &g_rendering;
+        return run_compare(compare_args);
+    }
     return 2;
 }
 

@@ -308,6 +308,7 @@ int run_render(const RenderArgs& args) {
     bar.finish();
     if (result.spp > 0 && !observers.finish(result, result.warnings, io_error)) { print_error(io_error); return 1; }
     for (const std::string& w : result.warnings) std::fprintf(stderr, "neumann: warning: %s\n", w.c_str());
+    if (args.warnings) *args.warnings = result.warnings;
     if (result.cancelled && result.spp == 0) {
         // Nothing finished: an image of zeros would only replace whatever the user has.
         std::fprintf(stderr, "neumann: interrupted before the first pass finished; nothing written\n");

@@ -20,6 +20,7 @@ struct RenderArgs {
     std::optional<std::string> reference, error_log;  // errors against a reference after every pass
     std::optional<double> partial_every_s;            // --write-partial-images SECONDS
     bool quiet = false;
+    std::vector<std::string>* warnings = nullptr;  // if set, also given the warnings printed
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
     std::atomic<bool>* rendering = nullptr;      // set once loading is over and rendering begins
 };
