@@ -63,3 +63,13 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py --self-test)
   set_tests_properties(layers.NoUpwardIncludes layers.CheckRejectsUpwardIncludes PROPERTIES LABELS layers)
 endif()
+
+# The report of `neumann compare` in headless Chromium (tests/app/report_in_chromium.py): every
+# image loaded and every curve drawn. Skipped (exit 77) where chromium is not installed, unless
+# NEU_REQUIRE_CHROMIUM=1 (tools/bootstrap.sh test installs it and sets that).
+if(Python3_Interpreter_FOUND AND TARGET neumann)
+  add_test(NAME app.ReportInChromium
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/app/report_in_chromium.py
+                   $<TARGET_FILE:neumann> ${PROJECT_SOURCE_DIR}/scenes/cornell-box.json)
+  set_tests_properties(app.ReportInChromium PROPERTIES LABELS app SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -5,7 +5,8 @@
 #   tools/bootstrap.sh test     -> the whole ctest suite, then again built with ASan + UBSan
 #                                  (NEU_SANITIZERS=0 skips that second pass); where
 #                                  ../shared/scenes exists, NEU_REQUIRE_SCENES=1 turns a
-#                                  test skipped for missing shared data into a failure
+#                                  test skipped for missing shared data into a failure; test
+#                                  also installs chromium, for the report test (NEU_REQUIRE_CHROMIUM=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,6 +16,8 @@ jobs="${NEU_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake ninja-build pkg-config libtbb-dev libopenexr-dev libstb-dev
           nlohmann-json3-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
+# The tests open the HTML report of `neumann compare` in headless Chromium.
+if [ "$mode" = test ]; then packages+=(chromium); fi
 . tools/install_missing.sh
 install_missing "${packages[@]}"
 
@@ -38,6 +41,8 @@ case "$mode" in
     if [ -d "${NEU_SCENES_DIR:-../shared/scenes}" ]; then
       export NEU_REQUIRE_SCENES="${NEU_REQUIRE_SCENES:-1}"
     fi
+    # Chromium was installed above: the report test must run, not skip.
+    export NEU_REQUIRE_CHROMIUM="${NEU_REQUIRE_CHROMIUM:-1}"
     echo "== running the test suite (shared test data required: ${NEU_REQUIRE_SCENES:-0})"
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
