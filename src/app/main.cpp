@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <string>
 
+#include "app/compare_command.h"
 #include "app/fatal_error.h"
 #include "app/render_command.h"
 #include "core/fp_traps.h"
@@ -111,6 +112,12 @@ int run_command(int argc, char** argv) {
         ->check(positive_number("--checkpoint-every must be a number of seconds > 0", "SECONDS > 0"));
     render->add_option("--resume", args.resume,
                        "Continue the render saved in this checkpoint (the same scene and settings; refused otherwise)");
+    render->add_option("--reference", args.reference, "Reference image (linear: .exr, .pfm, .hdr) for --error-log");
+    render->add_option("--error-log", args.error_log,
+                       "CSV of relMSE and MAPE against --reference after every pass (pass, spp, seconds, relmse, mape)");
+    render->add_option("--write-partial-images", args.partial_every_s,
+                       "Write the output image every SECONDS during the render (between passes)")
+        ->check(positive_number("--write-partial-images must be a number of seconds > 0", "SECONDS > 0"));
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
     bool fp_traps = false;
     render->add_flag("--fp-traps", fp_traps,
@@ -122,6 +129,9 @@ int run_command(int argc, char** argv) {
     info->add_option("scene", info_args.scene, "Scene file: JSON, or pbrt-v4 (.pbrt)");
     info->add_flag("--integrators", info_args.integrators, "List every integrator with its parameters, types, defaults and ranges");
     info->add_option("--accel", info_args.accel, "Acceleration structure to build and time");
+
+    CompareArgs compare_args;
+    auto* compare = add_compare_command(app, compare_args);
 
     try {
         app.parse(argc, argv);
@@ -139,6 +149,11 @@ int run_command(int argc, char** argv) {
         return run_render(args);
     }
     if (*info) return run_info(info_args);
+    if (*compare) {
+        compare_args.cancel = &g_cancel;
+        compare_args.rendering = &g_rendering;
+        return run_compare(compare_args);
+    }
     return 2;
 }
 
