@@ -235,12 +235,17 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         }
         if (options.pass_finished) {
             const RenderProgress p = make_progress(options, elapsed(), spp_done, spp_done, double(width) * height, status);
-            options.pass_finished(p, [&] { return film.develop(light_splat_samples(scene, options, spp_done)); });
+            options.pass_finished(p, [&] {
+                Image image = film.develop(light_splat_samples(scene, options, spp_done));
+                complete_image(image);
+                return image;
+            });
         }
     }
 
     if (options.checkpoint) save();  // at the end, and after Ctrl-C (the finished passes)
     result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
+    complete_image(result.image);
     if (layout.count > 0) result.layers = develop_layers(film, layout, spp_done);
     result.spp = spp_done;
     result.seconds = elapsed();

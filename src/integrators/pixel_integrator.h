@@ -72,6 +72,10 @@ class PixelIntegrator : public Integrator {
     /// What the integrator keeps across passes besides the films (SPPM's per-pixel statistics),
     /// for checkpoints; called between passes. load_state restores it before the first pass of a
     /// resumed render and returns false when the state does not fit. The defaults keep nothing.
+    /// Adds to a developed image what the integrator keeps outside the films (SPPM's photon
+    /// density per pixel): for the final image and for every image pass_finished develops.
+    virtual void complete_image(Image&) const {}
+
     virtual void save_state(StateWriter&) const {}
     virtual bool load_state(StateReader&) const { return true; }
 };

@@ -87,8 +87,7 @@ const fs::path& reference() {
 }  // namespace
 
 TEST(ErrorLog, OneRowPerPassAndTheLastIsTheErrorOfTheFinalImage) {
-    // pssmlt has a driver of its own; sppm adds its photon density to the final image only, so its
-    // last row is corrected (with a warning).
+    // pssmlt has a driver of its own; sppm completes every developed image with its photon density.
     for (const std::string integrator : {"path", "bdpt", "pssmlt", "sppm"}) {
         const fs::path out = scratch(integrator + ".exr"), log = scratch(integrator + ".csv");
         const CliRun r = run("render " + cbox + " -o " + out.string() + " --integrator " + integrator +
@@ -109,8 +108,7 @@ TEST(ErrorLog, OneRowPerPassAndTheLastIsTheErrorOfTheFinalImage) {
         const double e = neumann::rel_mse(final_image, ref), m = neumann::mape(final_image, ref);
         EXPECT_NEAR(rows.back().rel_mse, e, 1e-6 * e) << integrator;
         EXPECT_NEAR(rows.back().mape, m, 1e-6 * m) << integrator;
-        if (integrator == "sppm") EXPECT_NE(r.err.find("only the last row"), std::string::npos) << r.err;
-        else EXPECT_EQ(r.err, "") << integrator;
+        EXPECT_EQ(r.err, "") << integrator << ": no correction of the last row may be needed";
     }
 }
 

@@ -92,7 +92,7 @@ TEST(PassHooks, AnInterruptedPassBeginsButDoesNotEnd) {
 TEST(PassHooks, PassFinishedSeesEveryPassAndTheFinalImage) {
     auto scene = scene_from_json(closed_emitting_box_json(0.5f, 0.5f));
     ASSERT_TRUE(scene);
-    for (const char* name : {"path", "bdpt", "pssmlt", "erpt"}) {
+    for (const char* name : {"path", "bdpt", "sppm", "pssmlt", "erpt"}) {
         auto integ = make_integrator(name);
         RenderOptions opt = options_for(scene);
         opt.spp = 6;
@@ -105,7 +105,9 @@ TEST(PassHooks, PassFinishedSeesEveryPassAndTheFinalImage) {
             last = develop();
         };
         const RenderResult r = integ->render(*scene.scene, opt);
-        EXPECT_EQ(spp_seen, (std::vector<int>{1, 3, 5, 6})) << name << ": passes of 1, 2, 2, 1";
+        // sppm's passes are single iterations.
+        const std::vector<int> expected = std::string(name) == "sppm" ? std::vector<int>{1, 2, 3, 4, 5, 6} : std::vector<int>{1, 3, 5, 6};
+        EXPECT_EQ(spp_seen, expected) << name;
         ASSERT_EQ(last.pixels.size(), r.image.pixels.size()) << name;
         for (size_t i = 0; i < last.pixels.size(); ++i) ASSERT_TRUE(last.pixels[i] == r.image.pixels[i]) << name << " pixel " << i;
     }

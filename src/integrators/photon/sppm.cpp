@@ -92,18 +92,6 @@ RenderResult SppmIntegrator::render(const Scene& scene, const RenderOptions& opt
     RenderResult result = PixelIntegrator::render(scene, options);
     state_ = nullptr;
 
-    // The photon part of each pixel: tau / (N_e pi r^2), N_e the light paths of all iterations
-    // (eq. 11); the film holds the mean of the emitted and direct light of the iterations.
-    const double emitted = double(state.paths_traced) * test_hooks.photon_count_scale;
-    if (emitted > 0)
-        for (int y = 0; y < state.window.height(); ++y)
-            for (int x = 0; x < state.window.width(); ++x) {
-                const PixelStats& s = state.stats[size_t(y) * size_t(state.window.width()) + size_t(x)];
-                const double area = pi * std::pow(double(s.radius), double(test_hooks.area_exponent));
-                if (!(area > 0)) continue;
-                Spectrum& out = result.image.at(x, y);
-                for (int c = 0; c < 3; ++c) out[c] += float(s.tau[c] / (emitted * area));
-            }
     result.rays += state.photon_rays;
     result.extra_stats = {{"iterations", double(state.iterations)},
                           {"photon_paths", double(state.paths_traced)},
@@ -244,6 +232,22 @@ void SppmIntegrator::end_pass(const Scene&, const RenderOptions&, const PassInfo
     st.photons_stored += st.photons.photons.size();
     st.photon_rays += st.photons.rays;
     ++st.iterations;
+}
+
+// The photon part of each pixel: tau / (N_e pi r^2), N_e the light paths of all iterations
+// (eq. 11); the film holds the mean of the emitted and direct light of the iterations.
+void SppmIntegrator::complete_image(Image& image) const {
+    const State& state = *state_;
+    const double emitted = double(state.paths_traced) * test_hooks.photon_count_scale;
+    if (!(emitted > 0)) return;
+    for (int y = 0; y < state.window.height(); ++y)
+        for (int x = 0; x < state.window.width(); ++x) {
+            const PixelStats& s = state.stats[size_t(y) * size_t(state.window.width()) + size_t(x)];
+            const double area = pi * std::pow(double(s.radius), double(test_hooks.area_exponent));
+            if (!(area > 0)) continue;
+            Spectrum& out = image.at(x, y);
+            for (int c = 0; c < 3; ++c) out[c] += float(s.tau[c] / (emitted * area));
+        }
 }
 
 void SppmIntegrator::save_state(StateWriter& w) const {

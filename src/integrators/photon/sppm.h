@@ -35,6 +35,7 @@ class SppmIntegrator : public PixelIntegrator {
     void end_pass(const Scene& scene, const RenderOptions& options, const PassInfo& pass) const override;
     int max_pass_samples() const override { return 1; }
     std::string pass_status() const override;
+    void complete_image(Image& image) const override;
     void save_state(StateWriter& w) const override;
     bool load_state(StateReader& r) const override;
 
