@@ -10,6 +10,7 @@
 #include "film/io/image_io.h"
 #include "integrators/direct_light.h"
 #include "integrators/splat_recorder.h"
+#include "integrators/vcm/vcm.h"
 #include "samplers/metropolis_sampler.h"
 #include "samplers/pss_sampler.h"
 
@@ -273,12 +274,38 @@ RenderResult BdptIntegrator::render_with_strategies(const Scene& scene, const Re
 }
 
 ParamSpec BdptIntegrator::params() {
-    return {string_param("write_strategies", "", "folder to write each (s, t) strategy's weighted and unweighted EXR into (\"\" = none)")};
+    return {string_param("weights", "recursive",
+                         "MIS weights: recursive (Georgiev's partial sums, constant cost per vertex) or full_path "
+                         "(from every vertex's densities; needed by write_strategies)",
+                         {"recursive", "full_path"}),
+            string_param("write_strategies", "", "folder to write each (s, t) strategy's weighted and unweighted EXR into (\"\" = none)")};
 }
 
-BdptIntegrator::BdptIntegrator(const ParamSet& p) : write_strategies_dir_(p.get_string("write_strategies")) {}
+ParamSet BdptIntegrator::full_path_params() {
+    ParamSet p(params());
+    p.set("weights", std::string("full_path"));
+    return p;
+}
+
+BdptIntegrator::BdptIntegrator() : BdptIntegrator(full_path_params()) {}
+
+BdptIntegrator::BdptIntegrator(const ParamSet& p) : write_strategies_dir_(p.get_string("write_strategies")) {
+    // The strategy images need every strategy's own weight, which only the full-path form has.
+    if (p.get_string("weights") == "recursive" && write_strategies_dir_.empty()) {
+        ParamSet connections(VcmIntegrator::params());
+        connections.set("merging", false);
+        recursive_ = std::make_unique<VcmIntegrator>(connections, false);
+    }
+}
+
+BdptIntegrator::~BdptIntegrator() = default;
 
 RenderResult BdptIntegrator::render(const Scene& scene, const RenderOptions& options) const {
+    if (recursive_) {
+        RenderResult r = recursive_->render(scene, options);
+        r.extra_stats.clear();  // VCM's iterations and radius say nothing here
+        return r;
+    }
     if (write_strategies_dir_.empty()) return PixelIntegrator::render(scene, options);
     std::vector<StrategyImage> strategies;
     RenderResult r = render_with_strategies(scene, options, strategies);

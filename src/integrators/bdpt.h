@@ -47,10 +47,20 @@ struct StrategyImage {
     Image weighted, unweighted;
 };
 
+class VcmIntegrator;
+
 class BdptIntegrator : public PixelIntegrator {
   public:
     static ParamSpec params();
-    explicit BdptIntegrator(const ParamSet& p = ParamSet(params()));
+    /// The parameters' defaults with weights = full_path.
+    static ParamSet full_path_params();
+    /// Made without parameters (as tests make their reference): the full-path form, the one the
+    /// test hooks and the strategy images act on.
+    BdptIntegrator();
+    /// weights = recursive (the default of `--integrator bdpt`) renders with VCM's connections and
+    /// their recursive weights, merging off: the same estimator at constant cost per vertex.
+    explicit BdptIntegrator(const ParamSet& p);
+    ~BdptIntegrator() override;
     const char* name() const override { return "bdpt"; }
     /// Also writes write_strategies/s<S>_t<T>_{weighted,unweighted}.exr when that parameter is set.
     RenderResult render(const Scene& scene, const RenderOptions& options) const override;
@@ -65,6 +75,7 @@ class BdptIntegrator : public PixelIntegrator {
 
   private:
     std::string write_strategies_dir_;  // "" = none
+    std::unique_ptr<VcmIntegrator> recursive_;  // weights = recursive: the estimator that renders
     struct StrategyFilms;
     // Set only for the duration of render_with_strategies (one render at a time per object).
     mutable StrategyFilms* strategy_films_ = nullptr;

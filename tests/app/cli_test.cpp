@@ -457,6 +457,7 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           rr_depth          int    default 3      in [0, 65536]    first scattering event that Russian roulette may end\n"
               "light    light tracing: light paths joined to the camera\n" + depth +
               "bdpt     bidirectional path tracing with MIS over all (s, t) strategies\n" + depth +
+              "           weights           enum   default \"recursive\" one of recursive, full_path MIS weights: recursive (Georgiev's partial sums, constant cost per vertex) or full_path (from every vertex's densities; needed by write_strategies)\n"
               "           write_strategies  string default \"\"                      folder to write each (s, t) strategy's "
               "weighted and unweighted EXR into (\"\" = none)\n"
               "photon   photon mapping: global and caustic maps, final gathering (biased; --spp: camera samples)\n" + depth +
@@ -557,7 +558,7 @@ TEST(Cli, SceneIntegratorParametersAreCheckedAgainstTheDeclaration) {
          ":3:54: error: 'russian_roulette' must be true or false, not number (at integrator.russian_roulette)\n"},
         // rr is path's: for bdpt it is unknown, and far from every bdpt key.
         {R"({"type": "bdpt", "rr_depth": 2})",
-         ":3:34: error: unknown key 'rr_depth' for the bdpt integrator (expected one of: write_strategies) (at integrator.rr_depth)\n"},
+         ":3:34: error: unknown key 'rr_depth' for the bdpt integrator (expected one of: weights, write_strategies) (at integrator.rr_depth)\n"},
     };
     for (const Case& c : cases) {
         const std::string scene = param_scene(c.block);

@@ -137,3 +137,22 @@ TEST(Agreement, LightTracerMatchesPathTracerOnInterpolatedNormals) {
     Agreement gb = compare(block_stats(scene, broken, spp, 3, kRuns, kBlocks, mask, 800), ref);
     EXPECT_FALSE(agrees(gb)) << "light paths without the shading-normal correction must be rejected: " << describe(gb);
 }
+
+// The two forms of BDPT's weights, the recursive partial sums (the default, through VCM's
+// connections) and the full-path walk over every vertex's densities: the same estimator, so the
+// same image within error bars, block by block, with area, point and spot lights and glass.
+TEST(BdptWeights, RecursiveAndFullPathFormsAgree) {
+    for (const std::string light : {"area", "point", "spot"}) {
+        auto scene = test::scene_from_json(test::small_cornell(light, false, 16));
+        ASSERT_TRUE(scene);
+        const int w = scene.scene->camera.width(), h = scene.scene->camera.height();
+        const std::vector<bool> all(size_t(w * h), true);
+        BdptIntegrator full;  // full-path weights
+        auto recursive = make_integrator("bdpt");
+        const test::BlockStats a = test::block_stats(scene, full, 64, 5, 8, 4, all, 810);
+        const test::BlockStats b = test::block_stats(scene, *recursive, 64, 5, 8, 4, all, 820);
+        const test::Agreement g = test::compare(b, a);
+        EXPECT_TRUE(test::agrees(g)) << light << ": " << test::describe(g);
+        EXPECT_LT(g.image_rel_se, 0.02) << light << ": too noisy to be a test";
+    }
+}

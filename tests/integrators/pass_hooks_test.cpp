@@ -105,8 +105,10 @@ TEST(PassHooks, PassFinishedSeesEveryPassAndTheFinalImage) {
             last = develop();
         };
         const RenderResult r = integ->render(*scene.scene, opt);
-        // sppm's passes are single iterations.
-        const std::vector<int> expected = std::string(name) == "sppm" ? std::vector<int>{1, 2, 3, 4, 5, 6} : std::vector<int>{1, 3, 5, 6};
+        // sppm's passes are single iterations, and so are bdpt's (its default, recursive weights
+        // render through VCM's iterations).
+        const bool iterations = std::string(name) == "sppm" || std::string(name) == "bdpt";
+        const std::vector<int> expected = iterations ? std::vector<int>{1, 2, 3, 4, 5, 6} : std::vector<int>{1, 3, 5, 6};
         EXPECT_EQ(spp_seen, expected) << name;
         ASSERT_EQ(last.pixels.size(), r.image.pixels.size()) << name;
         for (size_t i = 0; i < last.pixels.size(); ++i) ASSERT_TRUE(last.pixels[i] == r.image.pixels[i]) << name << " pixel " << i;

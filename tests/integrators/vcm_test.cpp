@@ -182,3 +182,29 @@ TEST(VcmTechniques, ConnectionsAndMergingSumToTheImage) {
 
 }  // namespace
 }  // namespace neumann
+
+namespace neumann {
+namespace {
+
+TEST(VcmThinLens, AgreesWithBdptThroughALens) {
+    // A thin-lens camera (depth of field): light tracing must land lens points on the film, and
+    // the camera's densities enter every weight. vcm and bpm against full-path BDPT, block by block.
+    std::string json = test::small_cornell("area", false, 16);
+    const std::string camera = R"("camera": {)";
+    json.replace(json.find(camera), camera.size(), R"("camera": {"type": "thinlens", "aperture": 0.05, "focus_distance": 1.6, )");
+    auto scene = test::scene_from_json(json);
+    ASSERT_TRUE(scene);
+    const int w = scene.scene->camera.width(), h = scene.scene->camera.height();
+    const std::vector<bool> all(size_t(w * h), true);
+    BdptIntegrator bdpt;  // full-path weights
+    const test::BlockStats ref = test::block_stats(scene, bdpt, 64, 5, 8, 4, all, 830);
+    for (const std::string name : {"vcm", "bpm"}) {
+        auto integ = make_integrator(name, params_of(name, {{"radius", 0.02f}}));
+        const test::Agreement g = test::compare(test::block_stats(scene, *integ, 64, 5, 8, 4, all, 840), ref);
+        EXPECT_TRUE(test::agrees(g)) << name << ": " << test::describe(g);
+        EXPECT_LT(g.image_rel_se, 0.03) << name << ": too noisy to be a test";
+    }
+}
+
+}  // namespace
+}  // namespace neumann

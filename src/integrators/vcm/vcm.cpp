@@ -527,13 +527,15 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
 // counters carry over.
 void VcmIntegrator::save_state(StateWriter& w) const {
     w.tag(bpm_ ? "bpm" : "vcm");
+    w.put(connect_);
+    w.put(merge_);
     w.put(int32_t(state_->iterations));
     w.put(state_->light_rays);
     w.put(state_->build_ms);
 }
 
 bool VcmIntegrator::load_state(StateReader& r) const {
-    if (!r.expect(bpm_ ? "bpm" : "vcm")) return false;
+    if (!r.expect(bpm_ ? "bpm" : "vcm") || r.get<bool>() != connect_ || r.get<bool>() != merge_) return false;
     state_->iterations = r.get<int32_t>();
     state_->light_rays = r.get<uint64_t>();
     state_->build_ms = r.get<double>();
