@@ -57,7 +57,7 @@ case "$mode" in
       # the bit-identity, Ctrl-C and command-line tests of every integrator.
       ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         ctest --test-dir "$san_dir" --output-on-failure -j "$jobs" --timeout 1800 \
-          -E '^integrators\.(PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell)\.'
+          -E '^integrators\.(PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens)\.'
 
     fi
     ;;
