@@ -52,12 +52,13 @@ case "$mode" in
         -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF >/dev/null
       cmake --build "$san_dir" -j "$jobs"
       echo "== running the test suite under the sanitizers (any report fails it)"
-      # The long statistical estimates of the photon, VCM, many-light and Metropolis integrators (minutes at
+      # The long statistical estimates (the photon, VCM, many-light and Metropolis integrators, the
+      # block-by-block BDPT and light-tracing agreements; minutes at
       # -O1 with ASan) are left to the optimised run above; their code runs here all the same, in
       # the bit-identity, Ctrl-C and command-line tests of every integrator.
       ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         ctest --test-dir "$san_dir" --output-on-failure -j "$jobs" --timeout 1800 \
-          -E '^integrators\.(PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens)\.'
+          -E '^integrators\.((PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens|BdptStrategies)\.|Agreement\.(LightTracerMatchesPathTracerWhereItCanSee|BdptMatchesPathTracerEverywhere)$)'
 
     fi
     ;;

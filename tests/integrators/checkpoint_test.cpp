@@ -45,7 +45,7 @@ TEST_P(EveryIntegratorResumes, HalfCheckpointedThenResumedIsTheStraightRender) {
     auto scene = scene_from_json(kScene);
     ASSERT_TRUE(scene);
     const std::string name = GetParam();
-    auto integ = make_integrator(name);
+    auto integ = make_quick_integrator(name);
     const RenderResult straight = integ->render(*scene.scene, base_options(scene, 6));
     ASSERT_TRUE(straight.error.empty());
 
@@ -92,7 +92,7 @@ TEST_P(EveryIntegratorResumes, HalfCheckpointedThenResumedIsTheStraightRender) {
     const std::string other_name = name == "bdpt" ? "pssmlt" : "bdpt";
     RenderOptions other = base_options(scene, 2);
     other.checkpoint = &other_ck;
-    make_integrator(other_name)->render(*scene.scene, other);
+    make_quick_integrator(other_name)->render(*scene.scene, other);
     rest.resume = &other_state;
     EXPECT_FALSE(integ->render(*scene.scene, rest).error.empty()) << name << ": " << other_name << "'s state must be refused";
 }

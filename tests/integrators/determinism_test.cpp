@@ -32,7 +32,7 @@ size_t differing_pixels(const Image& a, const Image& b) {
 
 RenderResult render_with(const LoadedScene& scene, const std::string& name, int spp, uint64_t seed, int threads,
                          int max_pass_spp = 4096) {
-    auto integ = make_integrator(name);
+    auto integ = make_quick_integrator(name);
     EXPECT_TRUE(integ) << name;
     RenderOptions opt = options_for(scene);
     opt.spp = spp;
@@ -108,7 +108,7 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
     const std::vector<const char*> names = {"bdpt", "path", "light", "sppm", "photon", "vcm", "vpl", "lightcuts", "pssmlt", "mmlt", "erpt"};
 #endif
     for (const char* name : names) {
-        auto integ = make_integrator(name);
+        auto integ = make_quick_integrator(name);
         std::atomic<bool> cancel{false};
         RenderOptions opt = options_for(scene);
         opt.spp = 1 << 20;

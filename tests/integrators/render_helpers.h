@@ -39,6 +39,18 @@ inline RenderResult render(const LoadedScene& scene, const std::string& integrat
     return integ->render(*scene.scene, opt);
 }
 
+/// The integrator with its defaults, but a bootstrap of 10 000 samples where it has one (the
+/// Metropolis integrators): for the tests of properties every integrator shares (bit-identity,
+/// checkpoints), where the default's 100 000 would only add time.
+inline std::unique_ptr<Integrator> make_quick_integrator(const std::string& name) {
+    const IntegratorEntry* e = find_integrator(name);
+    if (!e) return nullptr;
+    ParamSet p(e->params());
+    for (const ParamDecl& d : e->params())
+        if (d.name == "bootstrap") p.set("bootstrap", 10000);
+    return e->make(p);
+}
+
 struct Estimate {
     double mean = 0;
     double se = 0;  // standard error of mean, from the spread of K independent runs
