@@ -12,32 +12,16 @@
 #include <sstream>
 #include <thread>
 
+#include "cli_helpers.h"
+
 namespace fs = std::filesystem;
+using namespace neumann::cli_test;
 
 namespace {
 
-const std::string exe = std::string(NEU_BINARY_DIR) + "/neumann";
-const std::string cornell = std::string(NEU_SOURCE_DIR) + "/scenes/cornell-box.json";
+const std::string cornell = scenes + "/cornell-box.json";
 
-fs::path scratch(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("neumann_ckpt_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / name;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-struct RunResult { int code; std::string err; };
-RunResult run(const std::string& args, const std::string& env = "") {
-    const fs::path err = scratch("run.err");
-    const int status = std::system((env + " " + exe + " " + args + " -q 2> " + err.string() + " > /dev/null").c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : (WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1), slurp(err)};
-}
+CliRun quiet(const std::string& args, const std::string& env = "") { return run(args + " -q", env); }
 
 const std::string kRender = cornell + " --integrator bdpt --resolution 48x48 --max-depth 5 --seed 4";
 
@@ -45,7 +29,7 @@ const std::string kRender = cornell + " --integrator bdpt --resolution 48x48 --m
 
 TEST(CheckpointCli, KilledWithSigkillAndResumedIsTheStraightRender) {
     const fs::path straight = scratch("straight.pfm"), resumed = scratch("resumed.pfm"), ck = scratch("kill.ckpt");
-    ASSERT_EQ(run("render " + kRender + " --spp 96 -o " + straight.string()).code, 0);
+    ASSERT_EQ(quiet("render " + kRender + " --spp 96 -o " + straight.string()).code, 0);
     fs::remove(ck);
     // Checkpoints after every pass; the render is killed (no chance to clean up) once one exists.
     const pid_t pid = ::fork();
@@ -63,51 +47,51 @@ TEST(CheckpointCli, KilledWithSigkillAndResumedIsTheStraightRender) {
     int status = 0;
     ::waitpid(pid, &status, 0);
     ASSERT_TRUE(fs::exists(ck)) << "no checkpoint was written";
-    const RunResult r = run("render " + kRender + " --spp 96 -o " + resumed.string() + " --resume " + ck.string());
+    const CliRun r = quiet("render " + kRender + " --spp 96 -o " + resumed.string() + " --resume " + ck.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(slurp(resumed), slurp(straight)) << "the resumed render differs from the straight one";
 }
 
 TEST(CheckpointCli, AKillDuringTheWriteLeavesThePreviousCheckpoint) {
     const fs::path straight = scratch("straight2.pfm"), out = scratch("out2.pfm"), ck = scratch("write.ckpt");
-    ASSERT_EQ(run("render " + kRender + " --spp 8 -o " + straight.string()).code, 0);
-    ASSERT_EQ(run("render " + kRender + " --spp 4 -o " + out.string() + " --checkpoint " + ck.string()).code, 0);
+    ASSERT_EQ(quiet("render " + kRender + " --spp 8 -o " + straight.string()).code, 0);
+    ASSERT_EQ(quiet("render " + kRender + " --spp 4 -o " + out.string() + " --checkpoint " + ck.string()).code, 0);
     const std::string before = slurp(ck);
     // Resumed and checkpointed again, but killed halfway through writing that checkpoint.
-    const RunResult killed = run("render " + kRender + " --spp 8 -o " + out.string() + " --resume " + ck.string() +
+    const CliRun killed = quiet("render " + kRender + " --spp 8 -o " + out.string() + " --resume " + ck.string() +
                                " --checkpoint " + ck.string(),
                            "NEUMANN_TEST_KILL_IN_CHECKPOINT=1");
     EXPECT_EQ(killed.code, 128 + SIGKILL) << killed.err;
     EXPECT_EQ(slurp(ck), before) << "the previous checkpoint was touched";
-    const RunResult r = run("render " + kRender + " --spp 8 -o " + out.string() + " --resume " + ck.string());
+    const CliRun r = quiet("render " + kRender + " --spp 8 -o " + out.string() + " --resume " + ck.string());
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(slurp(out), slurp(straight));
 }
 
 TEST(CheckpointCli, AnotherRenderOrADamagedFileIsRefused) {
     const fs::path out = scratch("out3.pfm"), ck = scratch("other.ckpt"), cut = scratch("cut.ckpt"), flipped = scratch("flipped.ckpt");
-    ASSERT_EQ(run("render " + kRender + " --spp 2 -o " + out.string() + " --checkpoint " + ck.string()).code, 0);
+    ASSERT_EQ(quiet("render " + kRender + " --spp 2 -o " + out.string() + " --checkpoint " + ck.string()).code, 0);
     fs::remove(out);
     const std::string other = cornell + " --integrator bdpt --resolution 48x48 --max-depth 6 --seed 5";
-    RunResult r = run("render " + other + " --spp 4 -o " + out.string() + " --resume " + ck.string());
+    CliRun r = quiet("render " + other + " --spp 4 -o " + out.string() + " --resume " + ck.string());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("seed '4' there, '5' here"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("max_depth '5' there, '6' here"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << "nothing may be written";
     const std::string bytes = slurp(ck);
     std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 10);
-    r = run("render " + kRender + " --spp 4 -o " + out.string() + " --resume " + cut.string());
+    r = quiet("render " + kRender + " --spp 4 -o " + out.string() + " --resume " + cut.string());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("damaged"), std::string::npos) << r.err;
     std::string changed = bytes;
     changed[changed.size() - 3] ^= 0x10;
     std::ofstream(flipped, std::ios::binary) << changed;
-    r = run("render " + kRender + " --spp 4 -o " + out.string() + " --resume " + flipped.string());
+    r = quiet("render " + kRender + " --spp 4 -o " + out.string() + " --resume " + flipped.string());
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("does not match its hash"), std::string::npos) << r.err;
-    r = run("render " + kRender + " --spp 4 -o " + out.string() + " --resume " + scratch("missing.ckpt").string());
+    r = quiet("render " + kRender + " --spp 4 -o " + out.string() + " --resume " + scratch("missing.ckpt").string());
     EXPECT_EQ(r.code, 2);
-    r = run("render " + kRender + " --spp 4 -o " + out.string() + " --checkpoint-every 5");
+    r = quiet("render " + kRender + " --spp 4 -o " + out.string() + " --checkpoint-every 5");
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.err.find("--checkpoint-every needs --checkpoint"), std::string::npos) << r.err;
 }

@@ -16,39 +16,14 @@
 
 #include "core/diagnostics.h"
 #include "film/io/image_io.h"
+#include "cli_helpers.h"
 #include "shared_data.h"
 
 namespace fs = std::filesystem;
+using namespace neumann::cli_test;
 
 namespace {
 
-const std::string exe = std::string(NEU_BINARY_DIR) + "/neumann";
-const std::string scenes = std::string(NEU_SOURCE_DIR) + "/scenes";
-
-struct CliRun { int code; std::string err; };
-
-CliRun run(const std::string& args) {
-    fs::path err = fs::temp_directory_path() / ("neumann_cli_" + std::to_string(::getpid()) + ".err");
-    int status = std::system((exe + " " + args + " 2> " + err.string() + " > /dev/null").c_str());
-    std::ifstream in(err);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    fs::remove(err);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
-
-fs::path scratch(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("neumann_cli_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / name;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 }  // namespace
 

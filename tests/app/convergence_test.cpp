@@ -21,34 +21,14 @@
 #include "core/diagnostics.h"
 #include "film/image_metrics.h"
 #include "film/io/image_io.h"
+#include "cli_helpers.h"
 
 namespace fs = std::filesystem;
+using namespace neumann::cli_test;
 
 namespace {
 
-const std::string exe = std::string(NEU_BINARY_DIR) + "/neumann";
-const std::string cbox = std::string(NEU_SOURCE_DIR) + "/scenes/cornell-box.json";
-
-struct CliRun { int code; std::string err; };
-
-fs::path scratch(const std::string& name) {
-    fs::path d = fs::temp_directory_path() / ("neumann_convergence_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / name;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-CliRun run(const std::string& args) {
-    const fs::path err = scratch("stderr.txt");
-    const int status = std::system((exe + " " + args + " 2> " + err.string() + " > /dev/null").c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(err)};
-}
+const std::string cbox = scenes + "/cornell-box.json";
 
 neumann::Image read(const fs::path& p) {
     neumann::Diagnostics diag;

@@ -10,18 +10,7 @@ using namespace neumann::test;
 
 namespace {
 
-// Diffuse floor, a glass and a diffuse sphere, an area light and a point light: every integrator
-// splats or gathers something in most pixels.
-const char* kScene = R"({
-  "camera": {"position": [0, 1, 3], "look_at": [0, 0.3, 0], "fov": 40, "resolution": [24, 20]},
-  "sampler": {"type": "independent"},
-  "materials": {"m": {"type": "diffuse", "albedo": 0.7}, "g": {"type": "dielectric", "ior": 1.5}},
-  "shapes": [{"type": "quad", "material": "m", "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
-             {"type": "sphere", "center": [-0.5, 0.4, 0], "radius": 0.4, "material": "m"},
-             {"type": "sphere", "center": [0.5, 0.4, 0.2], "radius": 0.35, "material": "g"},
-             {"type": "quad", "material": "m", "emission": 4,
-              "vertices": [[-0.3, 2, -0.3], [0.3, 2, -0.3], [0.3, 2, 0.3], [-0.3, 2, 0.3]]}],
-  "lights": [{"type": "point", "position": [0.5, 1.5, 0.5], "intensity": 3}]})";
+const char* const kScene = every_integrator_scene_json();
 
 size_t differing_pixels(const Image& a, const Image& b) {
     EXPECT_EQ(a.pixels.size(), b.pixels.size());

@@ -51,6 +51,22 @@ inline std::unique_ptr<Integrator> make_quick_integrator(const std::string& name
     return e->make(p);
 }
 
+/// A floor, a diffuse and a glass sphere, an area light and a point light at 24 x 20 pixels: every
+/// integrator splats, gathers or runs chains in most pixels (the scene of the tests of what every
+/// integrator shares: bit-identity, Ctrl-C, checkpoints).
+inline const char* every_integrator_scene_json() {
+    return R"({
+  "camera": {"position": [0, 1, 3], "look_at": [0, 0.3, 0], "fov": 40, "resolution": [24, 20]},
+  "sampler": {"type": "independent"},
+  "materials": {"m": {"type": "diffuse", "albedo": 0.7}, "g": {"type": "dielectric", "ior": 1.5}},
+  "shapes": [{"type": "quad", "material": "m", "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
+             {"type": "sphere", "center": [-0.5, 0.4, 0], "radius": 0.4, "material": "m"},
+             {"type": "sphere", "center": [0.5, 0.4, 0.2], "radius": 0.35, "material": "g"},
+             {"type": "quad", "material": "m", "emission": 4,
+              "vertices": [[-0.3, 2, -0.3], [0.3, 2, -0.3], [0.3, 2, 0.3], [-0.3, 2, 0.3]]}],
+  "lights": [{"type": "point", "position": [0.5, 1.5, 0.5], "intensity": 3}]})";
+}
+
 struct Estimate {
     double mean = 0;
     double se = 0;  // standard error of mean, from the spread of K independent runs
