@@ -52,16 +52,20 @@ def chromium():
     return None
 
 
-def inspect(browser, page, profile):
-    """What the injected check reports for the page, as a dict."""
-    out = subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-         "--user-data-dir=" + profile, "--virtual-time-budget=20000", "--dump-dom", "file://" + page],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120, text=True)
-    m = re.search(r'<pre id="test-result">(.*?)</pre>', out.stdout, re.S)
-    if not m:
-        sys.exit(f"FAIL: the check did not run in {page} (chromium exit {out.returncode})\n{out.stderr[-2000:]}")
-    return json.loads(html.unescape(m.group(1)))
+def inspect(browser, page, profile, attempts=3):
+    """What the injected check reports for the page, as a dict. On a busy machine --dump-dom can
+    come before the check's asynchronous load handler has written its result; then it is asked
+    again (a page that loads with broken images still writes a result, so this hides no failure)."""
+    for attempt in range(attempts):
+        out = subprocess.run(
+            [browser, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+             "--user-data-dir=" + profile, "--virtual-time-budget=20000", "--dump-dom", "file://" + page],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, timeout=120, text=True)
+        m = re.search(r'<pre id="test-result">(.*?)</pre>', out.stdout, re.S)
+        if m:
+            return json.loads(html.unescape(m.group(1)))
+    sys.exit(f"FAIL: the check did not run in {page} in {attempts} attempts (chromium exit {out.returncode})\n"
+             f"{out.stderr[-2000:]}")
 
 
 def main():
