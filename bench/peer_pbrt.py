@@ -45,10 +45,11 @@ image (Rec. 709 weights of linear sRGB) and "mean ratio" neumann's over pbrt's; 
 the same ratio per colour channel. pbrt-v4 renders spectrally (RGB reflectances and the light's
 RGB become spectra, see bench/scenes/README.md), neumann in RGB: the means differ by a few
 per cent by construction, more in saturated colours."""
-import argparse, json, math, os, re, resource, shutil, subprocess, sys, tempfile, time
+import argparse, json, math, os, re, shutil, subprocess, sys, tempfile, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hdr_images  # noqa: E402
+from peer_timing import children_cpu, pinning  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PBRT_SCENE = os.path.join(ROOT, "bench", "scenes", "pbrt-cornell-box.pbrt")
@@ -79,22 +80,6 @@ def integrator_params(exe):
             if m:
                 table[current][m.group(1)] = m.group(2).strip('"')
     return table
-
-
-def pinning(threads):
-    try:
-        cpus = sorted(os.sched_getaffinity(0))
-    except AttributeError:
-        return None, None
-    if threads >= len(cpus):
-        return None, len(cpus)
-    keep = set(cpus[:threads])
-    return (lambda: os.sched_setaffinity(0, keep)), len(cpus)
-
-
-def children_cpu():
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
 
 
 def timed(cmd, preexec=None):

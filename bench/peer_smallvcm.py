@@ -32,10 +32,11 @@ eff = (relMSE x processor time) of SmallVCM over that of neumann: > 1 means neum
 given error with less work. "eff trim" is the same without the worst 0.1 % of each image's pixels,
 so that one firefly does not decide it. The reference's own noise adds to both errors alike and pulls eff towards 1.
 References are kept in --ref-dir (default: the image folder) and reused when they exist."""
-import argparse, json, os, re, resource, shutil, subprocess, sys, tempfile, time
+import argparse, json, os, re, shutil, subprocess, sys, tempfile, time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hdr_images  # noqa: E402
+from peer_timing import children_cpu, pinning  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SCENE_DIR = os.path.join(ROOT, "bench", "scenes")
@@ -47,22 +48,6 @@ SMALLVCM_ALGORITHMS = ("el", "pt", "lt", "ppm", "bpm", "bpt", "vcm")
 def known_integrators(exe):
     out = subprocess.run([exe, "info", "--integrators"], check=True, capture_output=True, text=True).stdout
     return {line.split()[0] for line in out.splitlines() if line and not line[0].isspace()}
-
-
-def pinning(threads):
-    try:
-        cpus = sorted(os.sched_getaffinity(0))
-    except AttributeError:
-        return None, None
-    if threads >= len(cpus):
-        return None, len(cpus)
-    keep = set(cpus[:threads])
-    return (lambda: os.sched_setaffinity(0, keep)), len(cpus)
-
-
-def children_cpu():
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
 
 
 def timed(cmd, env=None, preexec=None):
