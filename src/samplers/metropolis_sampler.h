@@ -8,6 +8,7 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 #include "core/state_io.h"
 #include "math/constants.h"
@@ -32,11 +33,12 @@ struct Perturbation {
         x -= std::floor(x);
         return x < 1.0f ? x : 0.0f;  // x - floor(x) can round up to 1
     }
-    /// x after `steps` small steps (steps >= 1), drawing from rng.
-    float apply(float x, int64_t steps, Pcg32& rng) const {
+    /// x after `steps` small steps (steps >= 1), drawing from rng; `spare` holds the second normal
+    /// of the last Box-Muller pair (NaN: none).
+    float apply(float x, int64_t steps, Pcg32& rng, float& spare) const {
         if (kind == SmallStep::Gaussian) {
-            const float sigma = size * std::sqrt(float(steps));
-            return wrap(x + sigma * gaussian(rng) + test_drift * float(steps));
+            const float sigma = steps == 1 ? size : size * std::sqrt(float(steps));
+            return wrap(x + sigma * gaussian(rng, spare) + test_drift * float(steps));
         }
         const float s2 = size, log_ratio = std::log(64.0f);
         for (int64_t i = 0; i < steps; ++i) {
@@ -46,11 +48,20 @@ struct Perturbation {
         }
         return x;
     }
-    /// A standard normal from two uniforms (Box-Muller).
-    static float gaussian(Pcg32& rng) {
+    /// A standard normal: two from two uniforms (Box-Muller), the second kept in `spare` for the
+    /// next call.
+    static float gaussian(Pcg32& rng, float& spare) {
+        if (!std::isnan(spare)) {
+            const float z = spare;
+            spare = std::numeric_limits<float>::quiet_NaN();
+            return z;
+        }
         const float u1 = 1.0f - rng.next_float();  // (0, 1]
         const float u2 = rng.next_float();
-        return std::sqrt(-2.0f * std::log(u1)) * std::cos(2.0f * pi * u2);
+        const float r = std::sqrt(-2.0f * std::log(u1));
+        const float phi = 2.0f * pi * u2;
+        spare = r * std::sin(phi);
+        return r * std::cos(phi);
     }
 };
 
@@ -62,6 +73,7 @@ struct MutationClock {
     bool large = false;           // the proposal being evaluated is a large step
     Perturbation small;
     Pcg32 rng;
+    float spare_normal = std::numeric_limits<float>::quiet_NaN();  // Gaussian steps: see Perturbation::gaussian
 };
 
 class MetropolisStream {
@@ -126,7 +138,7 @@ class MetropolisStream {
         // small steps since need not be drawn. Otherwise one small step per accepted state since
         // it was read, and this proposal's.
         if (c.large || x.modified < c.last_large) x.value = c.rng.next_float();
-        else if (c.iteration > x.modified) x.value = c.small.apply(x.value, c.iteration - x.modified, c.rng);
+        else if (c.iteration > x.modified) x.value = c.small.apply(x.value, c.iteration - x.modified, c.rng, c.spare_normal);
         x.modified = c.iteration;
     }
 
@@ -165,7 +177,10 @@ class MetropolisStreams {
     }
     /// From now on the mutations draw from the stream keyed (seed, chain): a chain that starts from
     /// a bootstrap sample's state (made with that sample's key) moves on its own.
-    void rekey(uint64_t seed, uint64_t chain) { clock_.rng = Pcg32::stream(seed, chain, 0x6d6c74ull); }
+    void rekey(uint64_t seed, uint64_t chain) {
+        clock_.rng = Pcg32::stream(seed, chain, 0x6d6c74ull);
+        clock_.spare_normal = std::numeric_limits<float>::quiet_NaN();
+    }
     /// The chain's own random numbers (step kind, acceptance), beside the mutations' draws.
     Pcg32& rng() { return clock_.rng; }
     int64_t iteration() const { return clock_.iteration; }
@@ -178,6 +193,7 @@ class MetropolisStreams {
         w.put(clock_.small);
         w.put(clock_.rng.raw_state());
         w.put(clock_.rng.raw_increment());
+        w.put(clock_.spare_normal);
         camera.save(w);
         light.save(w);
         connection.save(w);
@@ -189,6 +205,7 @@ class MetropolisStreams {
         clock_.small = r.get<Perturbation>();
         const uint64_t state = r.get<uint64_t>(), inc = r.get<uint64_t>();
         clock_.rng.set_raw(state, inc);
+        clock_.spare_normal = r.get<float>();
         return camera.load(r) && light.load(r) && connection.load(r) && r.ok();
     }
 

@@ -481,6 +481,7 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           p_large           float  default 0.3    in [0, 1]        probability that a mutation is a large step (a fresh, independent sample)\n"
               "           small_step        enum   default \"exponential\" one of exponential, gaussian the small step: Kelemen's exponential perturbation or a Gaussian\n"
               "           sigma             float  default 0.015625 in [1e-05, 0.5]  small step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma\n"
+              "           weights           enum   default \"recursive\" one of recursive, full_path MIS weights of each BDPT sample: recursive (Georgiev's partial sums, constant cost per vertex, Russian roulette) or full_path (from every vertex's densities, subpaths to the maximum depth)\n"
               "mmlt     multiplexed MLT: chains per path length that also choose the BDPT strategy (--spp: mutations per pixel)\n" + depth +
               "           bootstrap         int    default 100000 in [1, 67108864] independent samples per target function that estimate its normalisation b and seed the chains\n"
               "           chains            int    default 1024   in [1, 1048576]  Markov chains in all (the image does not depend on the threads)\n"
@@ -492,6 +493,7 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           bootstrap         int    default 100000 in [1, 67108864] independent samples that estimate the mean energy, which sets the deposit\n"
               "           small_step        enum   default \"exponential\" one of exponential, gaussian the mutation: Kelemen's exponential perturbation or a Gaussian\n"
               "           sigma             float  default 0.015625 in [1e-05, 0.5]  step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma\n"
+              "           weights           enum   default \"recursive\" one of recursive, full_path MIS weights of each BDPT sample: recursive (Georgiev's partial sums, constant cost per vertex, Russian roulette) or full_path (from every vertex's densities, subpaths to the maximum depth)\n"
               "ao       ambient occlusion at the first hit\n"
               "           ao_distance       float  default 0      >= 0             occluders farther than this do not count "
               "(0 = a tenth of the scene diagonal)\n"

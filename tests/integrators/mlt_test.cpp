@@ -118,9 +118,15 @@ TEST(MltCornell, AgreesWithBdptRegionByRegion) {
     constexpr int depth = 5, runs = 8, blocks = 4;
     BdptIntegrator bdpt;
     const test::BlockStats ref = test::block_stats(scene, bdpt, 256, depth, runs, blocks, all, 730);
-    for (const std::string name : {"pssmlt", "mmlt", "erpt"}) {
-        auto integ = name == "erpt" ? make_integrator(name, params_of(name, {{"bootstrap", 20000}}))
-                                    : std::unique_ptr<Integrator>(make_chain(name, 20000));
+    // pssmlt in both forms of its BDPT samples: the recursive weights (with Russian roulette, the
+    // default) and the full-path ones.
+    for (const std::string name : {"pssmlt", "pssmlt full_path", "mmlt", "erpt"}) {
+        std::unique_ptr<Integrator> integ;
+        if (name == "erpt") integ = make_integrator(name, params_of(name, {{"bootstrap", 20000}}));
+        else if (name == "pssmlt full_path")
+            integ = std::make_unique<PssmltIntegrator>(
+                params_of("pssmlt", {{"bootstrap", 20000}, {"weights", std::string("full_path")}}));
+        else integ = make_chain(name, 20000);
         const test::BlockStats st = test::block_stats(scene, *integ, 256, depth, runs, blocks, all, 740);
         const test::Agreement g = test::compare(st, ref);
         EXPECT_TRUE(test::agrees(g)) << name << ": " << test::describe(g);

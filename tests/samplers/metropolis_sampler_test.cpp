@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "samplers/metropolis_sampler.h"
 #include "stat/chi2.h"
@@ -40,9 +41,10 @@ stat::Chi2Result mirror_test(const Perturbation& p, int steps_at_once, uint64_t 
     const double range = p.kind == SmallStep::Gaussian ? 4 * p.size * std::sqrt(double(steps_at_once)) : p.size * steps_at_once;
     std::vector<double> h(bins, 0);
     Pcg32 rng = Pcg32::stream(seed, 1);
+    float spare = std::numeric_limits<float>::quiet_NaN();  // Box-Muller pairs carried over, as in a chain
     for (int i = 0; i < samples; ++i) {
         const float x = rng.next_float();
-        const double d = circular_difference(p.apply(x, steps_at_once, rng), x);
+        const double d = circular_difference(p.apply(x, steps_at_once, rng, spare), x);
         const int b = int(std::floor((d / range + 1) * 0.5 * bins));
         if (b >= 0 && b < bins) h[size_t(b)] += 1;
     }
@@ -138,6 +140,31 @@ TEST(MetropolisSampler, SmallStepsAreSymmetric) {
     const stat::Chi2Result bad = mirror_test(step(SmallStep::Exponential, 1.0f / 64, 0.1f / 64), 1, stat::test_seed(13));
     EXPECT_FALSE(bad.passed) << "a drifting proposal must be seen as asymmetric";
     EXPECT_LT(bad.p_value, 1e-6) << "the negative control must fail clearly";
+}
+
+TEST(MetropolisSampler, GaussianStepsAreStandardNormalsInIndependentPairs) {
+    // The normals of the Gaussian small step come in Box-Muller pairs, the second kept for the next
+    // step: each must be N(0, 1) (chi-square over 40 bins of equal probability) and consecutive
+    // ones uncorrelated (the pair's sine and cosine halves). A spare handed out twice, or a pair
+    // made of one angle's cosine twice, fails.
+    constexpr int bins = 40, samples = 400000;
+    Pcg32 rng = Pcg32::stream(stat::test_seed(16), 1);
+    float spare = std::numeric_limits<float>::quiet_NaN();
+    std::vector<double> h(bins, 0);
+    double prev = 0, lag1 = 0, sq = 0;
+    for (int i = 0; i < samples; ++i) {
+        const double z = Perturbation::gaussian(rng, spare);
+        const double u = 0.5 * std::erfc(-z / std::sqrt(2.0));  // the normal CDF: uniform if z is N(0, 1)
+        h[size_t(std::min(bins - 1, int(u * bins)))] += 1;
+        if (i > 0) lag1 += z * prev;
+        sq += z * z;
+        prev = z;
+    }
+    const std::vector<double> expected(bins, double(samples) / bins);
+    const stat::Chi2Result r = stat::chi2_from_counts(h, expected, kAlpha, 1);
+    EXPECT_TRUE(r.passed) << r.summary;
+    // The lag-1 correlation of independent normals has standard deviation 1/sqrt(n).
+    EXPECT_LT(std::abs(lag1 / sq), 5 / std::sqrt(double(samples))) << "consecutive normals are correlated";
 }
 
 TEST(MetropolisSampler, RejectionRestoresTheStateAndLazyNumbersCatchUp) {

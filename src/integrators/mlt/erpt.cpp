@@ -18,11 +18,12 @@ ParamSpec ErptIntegrator::params() {
                      {"exponential", "gaussian"}),
         float_param("sigma", 1.0f / 64, 1e-5f, 0.5f,
                     "step size: the largest exponential step (the smallest is 1/64 of it) or the Gaussian's sigma"),
+        sample_weights_param(),
     };
 }
 
 ErptIntegrator::ErptIntegrator(const ParamSet& p)
-    : chain_length_(p.get_int("chain_length")), bootstrap_(p.get_int("bootstrap")) {
+    : chain_length_(p.get_int("chain_length")), bootstrap_(p.get_int("bootstrap")), weights_(read_sample_weights(p)) {
     small_.kind = p.get_string("small_step") == "gaussian" ? SmallStep::Gaussian : SmallStep::Exponential;
     small_.size = p.get_float("sigma");
 }
@@ -50,7 +51,7 @@ RenderResult ErptIntegrator::render(const Scene& scene, const RenderOptions& opt
             MetropolisStreams st(hash_combine(erpt_key(options.seed), 0x626f6f74ull), uint64_t(i), small_);
             st.start();
             s.clear();
-            evaluate_bdpt_sample(scene, std::max(0, options.max_depth), st, s, rays);
+            evaluate_bdpt_sample(scene, std::max(0, options.max_depth), st, s, rays, weights_);
             if (std::isfinite(s.f)) sums[size_t(c)] += s.f;
         }
     });
@@ -108,7 +109,7 @@ Spectrum ErptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
         st.camera.preset(1, std::min((float(y) + u.y) / H, one_minus_epsilon));
         st.start();
         s.clear();
-        evaluate_bdpt_sample(scene, max_depth, st, s, ctx.counters.rays);
+        evaluate_bdpt_sample(scene, max_depth, st, s, ctx.counters.rays, weights_);
         st.accept();
     };
     thread_local PathSample seed, current, proposal;
@@ -137,7 +138,7 @@ Spectrum ErptIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
                 chain.propose(false);
                 chain.start();
                 proposal.clear();
-                evaluate_bdpt_sample(scene, max_depth, chain, proposal, ctx.counters.rays);
+                evaluate_bdpt_sample(scene, max_depth, chain, proposal, ctx.counters.rays, weights_);
                 if (!std::isfinite(proposal.f)) { ++ctx.counters.invalid; proposal.clear(); }
                 const double a = std::min(1.0, double(proposal.f) / double(current.f));
                 deposit(proposal, a);

@@ -6,6 +6,7 @@
 #pragma once
 #include "integrators/mlt/markov_chain.h"
 #include <vector>
+#include "integrators/mlt/pssmlt.h"
 #include "integrators/pixel_integrator.h"
 
 namespace neumann {
@@ -29,6 +30,7 @@ class ErptIntegrator : public PixelIntegrator {
     int chain_length_;
     int bootstrap_;
     Perturbation small_;
+    SampleWeights weights_;
     // The deposit e_d of the render in progress (one render at a time per object).
     mutable double deposit_ = 0;
     struct alignas(64) Counts { uint64_t proposed = 0, accepted = 0, chains = 0; };

@@ -1,20 +1,67 @@
 #include "integrators/mlt/pssmlt.h"
 
 #include "integrators/bdpt.h"
+#include "integrators/vcm/vertex_connection.h"
 
 namespace neumann {
 
-ParamSpec PssmltIntegrator::params() { return markov_chain_params(); }
+ParamDecl sample_weights_param() {
+    return string_param("weights", "recursive",
+                        "MIS weights of each BDPT sample: recursive (Georgiev's partial sums, constant cost per vertex, "
+                        "Russian roulette) or full_path (from every vertex's densities, subpaths to the maximum depth)",
+                        {"recursive", "full_path"});
+}
 
-PssmltIntegrator::PssmltIntegrator(const ParamSet& p) : MarkovChainIntegrator(read_chain_settings(p)) {}
+SampleWeights read_sample_weights(const ParamSet& p) {
+    return p.get_string("weights") == "full_path" ? SampleWeights::FullPath : SampleWeights::Recursive;
+}
+
+ParamSpec PssmltIntegrator::params() {
+    ParamSpec p = markov_chain_params();
+    p.push_back(sample_weights_param());
+    return p;
+}
+
+PssmltIntegrator::PssmltIntegrator(const ParamSet& p)
+    : MarkovChainIntegrator(read_chain_settings(p)), weights_(read_sample_weights(p)) {}
 
 void PssmltIntegrator::evaluate(const Scene& scene, const RenderOptions& options, int, MetropolisStreams& streams,
                                 PathSample& out, uint64_t& rays) const {
-    evaluate_bdpt_sample(scene, std::max(0, options.max_depth), streams, out, rays);
+    evaluate_bdpt_sample(scene, std::max(0, options.max_depth), streams, out, rays, weights_);
 }
 
+namespace {
+
+// The recursive form: vertex connection without merging on the chain's streams, one light subpath
+// and one camera subpath per sample, as bdpt's default traces them per pixel sample.
+void evaluate_recursive(const Scene& scene, int max_depth, MetropolisStreams& streams, PathSample& out,
+                        uint64_t& rays) {
+    thread_local std::vector<vc::LightVertex> light;
+    light.clear();
+    vc::WalkSettings ws;
+    ws.max_segments = max_depth + 1;
+    ws.pixels = ws.n_light = float(scene.camera.width()) * float(scene.camera.height());
+    vc::trace_light_path(scene, ws, streams.light, light, rays);
+    bool valid = true;
+    const vc::LightVertex* begin = light.data();
+    const vc::LightVertex* end = begin + light.size();
+    vc::connect_to_lens(scene, ws, begin, end, streams.connection, [&](Vec2f raster, const Spectrum& L) {
+        if (!L.is_valid()) valid = false;
+        else out.add(raster, L);
+    }, rays);
+    Vec2f raster;
+    const Ray ray = primary_camera_ray(scene, streams.camera, raster);
+    ++rays;
+    const Spectrum L = vc::camera_walk(scene, ws, ray, streams.camera, streams.connection, begin, end, vc::NoMerging{}, rays);
+    if (!valid || !L.is_valid()) { out.f = std::numeric_limits<float>::quiet_NaN(); return; }
+    if (!L.is_black()) out.add(raster, L);
+}
+
+}  // namespace
+
 void evaluate_bdpt_sample(const Scene& scene, int max_depth, MetropolisStreams& streams, PathSample& out,
-                          uint64_t& rays) {
+                          uint64_t& rays, SampleWeights weights) {
+    if (weights == SampleWeights::Recursive) return evaluate_recursive(scene, max_depth, streams, out, rays);
     thread_local std::vector<PathVertex> cam_buf, light_buf;
     if (cam_buf.size() < size_t(max_depth + 2)) cam_buf.resize(size_t(max_depth + 2));
     if (light_buf.size() < size_t(max_depth + 1)) light_buf.resize(size_t(max_depth + 1));

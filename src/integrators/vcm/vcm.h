@@ -15,6 +15,8 @@
 
 namespace neumann {
 
+namespace vc { struct WalkSettings; }
+
 /// Deliberate defects for negative-control tests only (never reachable from the command line).
 struct VcmTestHooks {
     float merge_scale = 1;       // multiplies every merged contribution
@@ -49,6 +51,7 @@ class VcmIntegrator : public PixelIntegrator {
 
   private:
     RenderResult render_image(const Scene& scene, const RenderOptions& options) const;
+    vc::WalkSettings walk_settings(const Scene& scene, const RenderOptions& options) const;
     struct State;
     struct TechniqueFilms;
     float radius_, alpha_;
