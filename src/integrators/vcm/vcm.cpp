@@ -251,9 +251,7 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
             if (f.is_black()) return;
             const float cam_dir = bsdf.pdf(wo, wi, Transport::Radiance) * cont;
             const float cam_rev = bsdf.pdf(wi, wo, Transport::Importance) * v.cont;
-            const float w_light = mul(v.mis.dvcm, ws.mis_vc) + mul(v.mis.dvm, mis(cam_dir));
-            const float w_camera = mul(m.dvcm, ws.mis_vc) + mul(m.dvm, mis(cam_rev));
-            sum += f * v.beta / (w_light + 1 + w_camera);
+            sum += f * v.beta * vc::merge_weight(v.mis, m, cam_dir, cam_rev, ws);
         });
         return beta * sum * merge_scale;
     };

@@ -81,13 +81,102 @@ struct LightDensities {
 LightDensities light_densities(const Scene& scene, int li, const Vec3f& p_light, const Vec3f& n_light,
                                const Vec3f& receiver, const Vec3f& wi, float dist2);
 
+// ---- The recursion and the weights, one function per step, so that the walks below and the test
+// that sums every technique's weight over a path (tests/integrators/vcm_weights_test.cpp) run
+// the same formulas. Densities are those of the technique's own direction at a vertex (pdf) and
+// the reverse one (rev), both times the vertex's Russian-roulette continuation.
+
+/// A light subpath's start: the densities of choosing its origin by next-event estimation
+/// (direct_a) and of emitting it (emission_w), and the cosine at the origin (finite lights).
+inline PartialMis light_start(float direct_a, float emission_w, float cos_light, bool finite, bool delta,
+                              const WalkSettings& ws) {
+    PartialMis m;
+    m.dvcm = mis(direct_a / emission_w);
+    m.dvc = delta ? 0.0f : mis((finite ? cos_light : 1.0f) / emission_w);
+    m.dvm = mul(m.dvc, ws.mis_vc);
+    return m;
+}
+
+/// A camera subpath's start, from the camera ray's solid-angle density.
+inline PartialMis camera_start(float cam_dir, const WalkSettings& ws) {
+    PartialMis m;
+    m.dvcm = mis(ws.n_light / (cam_dir * ws.pixels));
+    return m;
+}
+
+/// Arriving at a vertex over a segment of squared length dist2 (area_density: whether the
+/// segment's density is turned into an area one, i.e. not the first one from an infinite light),
+/// with cosine cos_in there.
+inline void arrive(PartialMis& m, float dist2, bool area_density, float cos_in) {
+    if (area_density) m.dvcm *= mis(dist2);
+    m.dvcm /= mis(cos_in);
+    m.dvc /= mis(cos_in);
+    m.dvm /= mis(cos_in);
+}
+
+/// Leaving a vertex in a sampled non-delta direction of cosine cos_out.
+inline PartialMis scatter(const PartialMis& m, float cos_out, float pdf, float rev, const WalkSettings& ws) {
+    const float g = mis(cos_out / pdf);
+    const float dvc = mul(g, mul(m.dvc, mis(rev)) + m.dvcm + (ws.drop_vm ? 0.0f : ws.mis_vm));
+    const float dvm = mul(g, mul(m.dvm, mis(rev)) + mul(m.dvcm, ws.mis_vc) + 1);
+    return {mis(1 / pdf), dvc, dvm};
+}
+
+/// Leaving a vertex through a delta lobe: no technique can end a subpath here.
+inline PartialMis scatter_delta(const PartialMis& m, float cos_out) {
+    return {0, mul(m.dvc, mis(cos_out)), mul(m.dvm, mis(cos_out))};
+}
+
+/// Light tracing (t = 1): camera_a is the camera's area density of the light vertex (pixel count
+/// included), rev the light vertex's density back toward its predecessor from the lens.
+inline float lens_weight(const PartialMis& light, float camera_a, float rev, const WalkSettings& ws) {
+    const float w_light = mul(mis(camera_a / ws.n_light), ws.mis_vm + light.dvcm + mul(light.dvc, mis(rev)));
+    return 1 / (w_light + 1);
+}
+
+/// An emitter hit by the camera subpath (s = 0): the densities of next-event estimation choosing
+/// that point (direct_a) and of emitting toward the camera path (emission_w), light choice included.
+inline float emitter_hit_weight(const PartialMis& camera, float direct_a, float emission_w) {
+    return 1 / (1 + mul(mis(direct_a), camera.dvcm) + mul(mis(emission_w), camera.dvc));
+}
+
+/// Next-event estimation (s = 1) from a camera vertex: dir_pdf is the BSDF's density toward the
+/// light point, rev_pdf its density back along the camera path from there, cos_here the cosine at
+/// the camera vertex toward the light; pick the light choice's probability.
+inline float nee_weight(const PartialMis& camera, const LightDensities& d, float pick, float dir_pdf, float rev_pdf,
+                        float cos_here, const WalkSettings& ws) {
+    const float w_light = d.delta ? 0.0f : mis(dir_pdf / (pick * d.direct_w));
+    const float w_camera = d.direct_w > 0
+        ? mul(mis(d.emission_w * cos_here / (d.direct_w * d.cos_light)), ws.mis_vm + camera.dvcm + mul(camera.dvc, mis(rev_pdf)))
+        : 0.0f;
+    return 1 / (w_light + 1 + w_camera);
+}
+
+/// A connection of a light vertex and a camera vertex (s, t > 1): cam_dir_a / light_dir_a are the
+/// area densities with which each side would have sampled the other's vertex, cam_rev /
+/// light_rev each vertex's density back along its own subpath from the other.
+inline float connection_weight(const PartialMis& light, const PartialMis& camera, float cam_dir_a, float cam_rev,
+                               float light_dir_a, float light_rev, const WalkSettings& ws) {
+    const float w_light = mul(mis(cam_dir_a), ws.mis_vm + light.dvcm + mul(light.dvc, mis(light_rev)));
+    const float w_camera = mul(mis(light_dir_a), ws.mis_vm + camera.dvcm + mul(camera.dvc, mis(cam_rev)));
+    return 1 / (w_light + 1 + w_camera);
+}
+
+/// Merging a light vertex at a camera vertex: cam_dir is the camera vertex's density toward the
+/// light vertex's predecessor, cam_rev its density back along the camera path from there.
+inline float merge_weight(const PartialMis& light, const PartialMis& camera, float cam_dir, float cam_rev,
+                          const WalkSettings& ws) {
+    const float w_light = mul(light.dvcm, ws.mis_vc) + mul(light.dvm, mis(cam_dir));
+    const float w_camera = mul(camera.dvcm, ws.mis_vc) + mul(camera.dvm, mis(cam_rev));
+    return 1 / (w_light + 1 + w_camera);
+}
+
 /// One light subpath from `rng`, its non-delta vertices appended to `out`.
 template <class Stream>
 void trace_light_path(const Scene& scene, const WalkSettings& ws, Stream& rng, std::vector<LightVertex>& out,
                       uint64_t& rays) {
     const std::optional<LightPathStart> start = start_light_path(scene, rng);
     if (!start) return;
-    const float mis_vm = ws.mis_vm, mis_vc = ws.mis_vc;
     const EmitSample& e = start->emit;
     const bool finite = !start->infinite;
     const bool delta = is_delta_light(scene.lights[size_t(start->light)]);
@@ -95,10 +184,7 @@ void trace_light_path(const Scene& scene, const WalkSettings& ws, Stream& rng, s
     // The density with which next-event estimation is taken to choose this origin.
     const float direct_a = start->pick * (start->infinite ? (delta ? 1.0f : e.pdf_dir_w) : e.pdf_pos_a);
     const float cos_light = e.n_light == Vec3f(0) ? 1.0f : std::abs(dot(e.n_light, e.ray.d));
-    PartialMis m;
-    m.dvcm = mis(direct_a / emission_w);
-    m.dvc = delta ? 0.0f : mis((finite ? cos_light : 1.0f) / emission_w);
-    m.dvm = mul(m.dvc, mis_vc);
+    PartialMis m = light_start(direct_a, emission_w, cos_light, finite, delta, ws);
     Ray ray = start->ray;
     Spectrum beta = start->beta;
     for (int segments = 1;; ++segments) {
@@ -109,10 +195,7 @@ void trace_light_path(const Scene& scene, const WalkSettings& ws, Stream& rng, s
         const Vec3f wo = -ray.d;
         const float cos_in = abs_cos(bsdf, wo);
         if (!(cos_in > 0)) break;
-        if (segments > 1 || finite) m.dvcm *= mis(distance_squared(ray.o, hit.p));
-        m.dvcm /= mis(cos_in);
-        m.dvc /= mis(cos_in);
-        m.dvm /= mis(cos_in);
+        arrive(m, distance_squared(ray.o, hit.p), segments > 1 || finite, cos_in);
         const float cont = continuation(bsdf);
         if (!bsdf.is_delta()) out.push_back(LightVertex{{hit.p, hit.p_error, hit.ng}, bsdf, wo, beta, m, cont, segments});
         if (segments >= ws.max_segments - 1) break;  // no longer path can use what follows
@@ -121,18 +204,8 @@ void trace_light_path(const Scene& scene, const WalkSettings& ws, Stream& rng, s
         auto bs = bsdf.sample(wo, u_lobe, u, Transport::Importance);
         if (!bs || !(cont > 0) || rng.get_1d() >= cont) break;
         const float cos_out = abs_cos(bsdf, bs->wi);
-        if (bs->is_delta) {
-            m.dvcm = 0;
-            m.dvc = mul(m.dvc, mis(cos_out));
-            m.dvm = mul(m.dvm, mis(cos_out));
-        } else {
-            const float pdf = bs->pdf * cont;
-            const float rev = bsdf.pdf(bs->wi, wo, Transport::Radiance) * cont;
-            const float g = mis(cos_out / pdf);
-            const float dvc = mul(g, mul(m.dvc, mis(rev)) + m.dvcm + (ws.drop_vm ? 0.0f : mis_vm));
-            const float dvm = mul(g, mul(m.dvm, mis(rev)) + mul(m.dvcm, mis_vc) + 1);
-            m = {mis(1 / pdf), dvc, dvm};
-        }
+        m = bs->is_delta ? scatter_delta(m, cos_out)
+                         : scatter(m, cos_out, bs->pdf * cont, bsdf.pdf(bs->wi, wo, Transport::Radiance) * cont, ws);
         beta *= bs->weight / cont;
         if (beta.is_black() || !beta.is_valid()) break;
         ray = spawn_ray(hit, bs->wi);
@@ -156,8 +229,7 @@ void connect_to_lens(const Scene& scene, const WalkSettings& ws, const LightVert
         const float cos_here = abs_cos(v->bsdf, to_cam);
         const float camera_a = dir * ws.pixels * cos_here / (cs->distance * cs->distance);
         const float rev = v->bsdf.pdf(to_cam, v->wo, Transport::Radiance) * v->cont;
-        const float w_light = mul(mis(camera_a / ws.n_light), ws.mis_vm + v->mis.dvcm + mul(v->mis.dvc, mis(rev)));
-        const float weight = 1 / (w_light + 1);
+        const float weight = lens_weight(v->mis, camera_a, rev, ws);
         Spectrum L = v->beta * f * (cs->importance / cs->pdf_w) * weight;
         if (L.is_black()) continue;
         ++rays;
@@ -185,11 +257,9 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
                      const LightVertex* light_begin, const LightVertex* light_end, Merge&& merge, uint64_t& rays,
                      Spectrum* L_merged = nullptr) {
     const bool connect = ws.connect;
-    const float mis_vm = ws.mis_vm, mis_vc = ws.mis_vc;
     float cam_pos = 0, cam_dir = 0;
     scene.camera.pdf_We(ray.d, cam_pos, cam_dir);
-    PartialMis m;
-    m.dvcm = mis(ws.n_light / (cam_dir * ws.pixels));
+    PartialMis m = camera_start(cam_dir, ws);
     Spectrum L(0.0f), beta(1.0f);
     bool specular_path = true;
     for (int segments = 1;; ++segments) {
@@ -208,7 +278,7 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
                         pdf_Le(scene.lights[size_t(li)], Ray{ray.o + ray.d, -ray.d}, -ray.d, pos, dir);
                         const float direct_a = pick * pdf_Li(scene.lights[size_t(li)], ray.o, ray.d, {}, {});
                         const float emission_w = pick * pos * dir;
-                        w = 1 / (1 + mul(mis(direct_a), m.dvcm) + mul(mis(emission_w), m.dvc));
+                        w = emitter_hit_weight(m, direct_a, emission_w);
                     }
                     L += beta * Le * w;
                 } else if (specular_path) {
@@ -221,10 +291,7 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
         const Vec3f wo = -ray.d;
         const float cos_in = abs_cos(bsdf, wo);
         if (!(cos_in > 0)) break;
-        m.dvcm *= mis(distance_squared(ray.o, hit.p));
-        m.dvcm /= mis(cos_in);
-        m.dvc /= mis(cos_in);
-        m.dvm /= mis(cos_in);
+        arrive(m, distance_squared(ray.o, hit.p), true, cos_in);
 
         // ---- an emitter hit by chance (s = 0)
         if (hit.light >= 0) {
@@ -238,8 +305,7 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
                     float pos = 0, dir = 0;
                     pdf_Le(light, Ray{hit.p, wo}, hit.ng, pos, dir);
                     const float direct_a = pick * pos, emission_w = pick * pos * dir;
-                    const float w = 1 / (1 + mul(mis(direct_a), m.dvcm) + mul(mis(emission_w), m.dvc));
-                    L += beta * Le * w;
+                    L += beta * Le * emitter_hit_weight(m, direct_a, emission_w);
                 }
             }
         }
@@ -259,12 +325,7 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
                         const LightDensities d = light_densities(scene, li, ls.p_light, ls.n_light, hit.p, ls.wi, dist2);
                         const float dir_pdf = bsdf.pdf(wo, ls.wi, Transport::Radiance) * cont;
                         const float rev_pdf = bsdf.pdf(ls.wi, wo, Transport::Importance) * cont;
-                        const float w_light = d.delta ? 0.0f : mis(dir_pdf / (pick * d.direct_w));
-                        const float w_camera = d.direct_w > 0
-                            ? mul(mis(d.emission_w * abs_cos(bsdf, ls.wi) / (d.direct_w * d.cos_light)),
-                                  mis_vm + m.dvcm + mul(m.dvc, mis(rev_pdf)))
-                            : 0.0f;
-                        const float w = 1 / (w_light + 1 + w_camera);
+                        const float w = nee_weight(m, d, pick, dir_pdf, rev_pdf, abs_cos(bsdf, ls.wi), ws);
                         const Spectrum c = beta * f * ls.radiance * (w / (ls.pdf_w * pick));
                         if (!c.is_black()) {
                             const Ray shadow = std::isinf(ls.distance) ? spawn_ray(hit, ls.wi) : spawn_ray_to(hit, ls.p_light);
@@ -290,9 +351,7 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
                     const float cam_rev = bsdf.pdf(d, wo, Transport::Importance) * cont;
                     const float light_dir_a = v->bsdf.pdf(v->wo, -d, Transport::Importance) * v->cont * abs_cos(bsdf, d) / dist2;
                     const float light_rev = v->bsdf.pdf(-d, v->wo, Transport::Radiance) * v->cont;
-                    const float w_light = mul(mis(cam_dir_a), mis_vm + v->mis.dvcm + mul(v->mis.dvc, mis(light_rev)));
-                    const float w_camera = mul(mis(light_dir_a), mis_vm + m.dvcm + mul(m.dvc, mis(cam_rev)));
-                    const float w = 1 / (w_light + 1 + w_camera);
+                    const float w = connection_weight(v->mis, m, cam_dir_a, cam_rev, light_dir_a, light_rev, ws);
                     const Spectrum c = beta * fc * fl * v->beta * (w / dist2);
                     if (c.is_black()) continue;
                     ++rays;
@@ -317,18 +376,8 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
         auto bs = bsdf.sample(wo, u_lobe, u_dir, Transport::Radiance);
         if (!bs || !(cont > 0) || rng.get_1d() >= cont) break;
         const float cos_out = abs_cos(bsdf, bs->wi);
-        if (bs->is_delta) {
-            m.dvcm = 0;
-            m.dvc = mul(m.dvc, mis(cos_out));
-            m.dvm = mul(m.dvm, mis(cos_out));
-        } else {
-            const float pdf = bs->pdf * cont;
-            const float rev = bsdf.pdf(bs->wi, wo, Transport::Importance) * cont;
-            const float g = mis(cos_out / pdf);
-            const float dvc = mul(g, mul(m.dvc, mis(rev)) + m.dvcm + (ws.drop_vm ? 0.0f : mis_vm));
-            const float dvm = mul(g, mul(m.dvm, mis(rev)) + mul(m.dvcm, mis_vc) + 1);
-            m = {mis(1 / pdf), dvc, dvm};
-        }
+        m = bs->is_delta ? scatter_delta(m, cos_out)
+                         : scatter(m, cos_out, bs->pdf * cont, bsdf.pdf(bs->wi, wo, Transport::Importance) * cont, ws);
         specular_path = specular_path && bs->is_delta;
         beta *= bs->weight / cont;
         if (beta.is_black() || !beta.is_valid()) break;
