@@ -54,9 +54,13 @@ using vc::mul;
 struct VcmIntegrator::State {
     CropWindow window;
     int64_t light_paths = 0;             // per iteration: one per window pixel
-    std::vector<LightVertex> vertices;   // of every light path of the iteration, path by path
-    std::vector<uint32_t> path_begin;    // path i's vertices: [path_begin[i], path_begin[i + 1])
+    // The light vertices of the iteration, chunk by chunk (path by path within a chunk), kept from
+    // one iteration to the next so that their memory is reused, not allocated anew.
+    std::vector<std::vector<LightVertex>> chunk_vertices;
+    std::vector<uint32_t> path_first, path_count;  // path i's vertices in its chunk's vector
+    std::vector<const LightVertex*> merge_vertices;  // merging: every vertex, by the grid's indices
     std::vector<Vec3f> positions;
+    static constexpr int64_t paths_per_chunk = 1024;
     HashGrid grid;
     float radius = 0;
     float mis_vm = 0, mis_vc = 0;        // Mis(eta) and Mis(1 / eta), eta = pi r^2 N (0 when off)
@@ -153,16 +157,17 @@ void VcmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options,
     st.vm_normalization = 1 / eta;
     const vc::WalkSettings ws = walk_settings(scene, options);
 
-    // Light subpaths, in chunks traced in parallel and joined in path order.
-    constexpr int64_t per_chunk = 1024;
+    // Light subpaths, in chunks traced in parallel; path i lies in chunk i / paths_per_chunk.
+    const int64_t per_chunk = State::paths_per_chunk;
     const int64_t chunks = (st.light_paths + per_chunk - 1) / per_chunk;
-    std::vector<std::vector<LightVertex>> chunk_vertices(static_cast<size_t>(chunks));
-    std::vector<std::vector<uint32_t>> chunk_counts(static_cast<size_t>(chunks));
+    st.chunk_vertices.resize(size_t(chunks));
+    st.path_first.assign(size_t(st.light_paths), 0);
+    st.path_count.assign(size_t(st.light_paths), 0);
     std::vector<uint64_t> chunk_rays(size_t(chunks), 0);
     parallel_for(0, chunks, [&](int64_t c) {
+        std::vector<LightVertex>& out = st.chunk_vertices[size_t(c)];
+        out.clear();
         if (options.cancel && options.cancel->load(std::memory_order_relaxed)) return;
-        std::vector<LightVertex>& out = chunk_vertices[size_t(c)];
-        std::vector<uint32_t>& counts = chunk_counts[size_t(c)];
         uint64_t& rays = chunk_rays[size_t(c)];
         const int64_t end = std::min(st.light_paths, (c + 1) * per_chunk);
         for (int64_t path = c * per_chunk; path < end; ++path) {
@@ -170,31 +175,31 @@ void VcmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options,
             RngStream rng{Pcg32::stream(hash_combine(options.seed, 0x76636d6c69676874ull), uint64_t(uint32_t(iteration)),
                                         uint64_t(path))};
             vc::trace_light_path(scene, ws, rng, out, rays);
-            counts.push_back(uint32_t(out.size() - before));
+            st.path_first[size_t(path)] = uint32_t(before);
+            st.path_count[size_t(path)] = uint32_t(out.size() - before);
         }
     });
     if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
-        // The driver drops this pass; leave an empty set of light paths behind.
-        st.vertices.clear();
-        st.path_begin.assign(size_t(st.light_paths) + 1, 0);
+        // The driver drops this pass; leave no light paths behind.
+        st.path_count.assign(size_t(st.light_paths), 0);
+        st.merge_vertices.clear();
         return;
     }
-    size_t total = 0;
-    for (const auto& v : chunk_vertices) total += v.size();
-    st.vertices.clear();
-    st.vertices.reserve(total);
-    st.path_begin.assign(1, 0);
-    st.path_begin.reserve(size_t(st.light_paths) + 1);
-    for (int64_t c = 0; c < chunks; ++c) {
-        st.vertices.insert(st.vertices.end(), chunk_vertices[size_t(c)].begin(), chunk_vertices[size_t(c)].end());
-        for (uint32_t n : chunk_counts[size_t(c)]) st.path_begin.push_back(st.path_begin.back() + n);
-        st.light_rays += chunk_rays[size_t(c)];
-    }
-    // A cancelled trace leaves paths out; the driver drops the pass, so only the indices must hold.
-    st.path_begin.resize(size_t(st.light_paths) + 1, st.path_begin.back());
+    for (uint64_t r : chunk_rays) st.light_rays += r;
+    st.merge_vertices.clear();
     if (merge_) {
-        st.positions.resize(st.vertices.size());
-        for (size_t i = 0; i < st.vertices.size(); ++i) st.positions[i] = st.vertices[i].hit.p;
+        // The grid's index i is the i-th vertex in path order.
+        std::vector<size_t> first(size_t(chunks) + 1, 0);
+        for (int64_t c = 0; c < chunks; ++c) first[size_t(c) + 1] = first[size_t(c)] + st.chunk_vertices[size_t(c)].size();
+        st.merge_vertices.resize(first.back());
+        st.positions.resize(first.back());
+        parallel_for(0, chunks, [&](int64_t c) {
+            const std::vector<LightVertex>& v = st.chunk_vertices[size_t(c)];
+            for (size_t j = 0; j < v.size(); ++j) {
+                st.merge_vertices[first[size_t(c)] + j] = &v[j];
+                st.positions[first[size_t(c)] + j] = v[j].hit.p;
+            }
+        });
         const auto t0 = std::chrono::steady_clock::now();
         st.grid.build(st.positions, st.radius);
         st.build_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -219,8 +224,8 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
     const Scene& scene = ctx.scene;
     const vc::WalkSettings ws = walk_settings(scene, ctx.options);
     const uint64_t path = uint64_t(y - st.window.y0) * uint64_t(st.window.width()) + uint64_t(x - st.window.x0);
-    const LightVertex* lv_begin = st.vertices.data() + st.path_begin[size_t(path)];
-    const LightVertex* lv_end = st.vertices.data() + st.path_begin[size_t(path) + 1];
+    const LightVertex* lv_begin = st.chunk_vertices[size_t(int64_t(path) / State::paths_per_chunk)].data() + st.path_first[size_t(path)];
+    const LightVertex* lv_end = lv_begin + st.path_count[size_t(path)];
     RngStream rng{Pcg32::stream(hash_combine(ctx.options.seed, 0x76636d63616d6572ull), path, uint64_t(uint32_t(index)))};
 
     // ---- light tracing: the light path's vertices joined to the lens (t = 1)
@@ -239,12 +244,12 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
     const float merge_scale = st.vm_normalization * test_hooks.merge_scale;
     auto merge = [&](const SurfaceHit& hit, const SurfaceBsdf& bsdf, const Vec3f& wo, int segments,
                      const vc::PartialMis& m, float cont, const Spectrum& beta) -> Spectrum {
-        if (!merge_ || st.vertices.empty()) return {};
+        if (!merge_ || st.merge_vertices.empty()) return {};
         const float r2 = st.radius * st.radius;
         Spectrum sum(0.0f);
         st.grid.for_each_in_radius(hit.p, [&](uint32_t i, float d2) {
             if (d2 > r2) return;
-            const LightVertex& v = st.vertices[i];
+            const LightVertex& v = *st.merge_vertices[i];
             if (segments + v.segments > ws.max_segments) return;
             const Vec3f wi = merge_direction(bsdf, v.wo, v.hit.ng);
             const Spectrum f = merge_f(bsdf, wo, wi);
