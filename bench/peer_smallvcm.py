@@ -4,7 +4,7 @@ both renderers timed in the same run. Standard library only.
 
 Usage: bench/peer_smallvcm.py --smallvcm PATH [--build build] [--scenes sun,ceiling,point,background]
          [--algorithms pt=path,bpt=bdpt] [--iterations 16 | pt=32,bpt=8] [--threads 2] [--repeat 1]
-         [--reference] [--ref-spp 1024 | path=512,bdpt=128] [--ref-dir DIR] [--keep DIR]
+         [--reference] [--ref-spp 1024 | path=512,bdpt=128] [--ref-dir DIR] [--keep DIR] [--merge-radius 0.0067]
 
 Scenes are bench/scenes/smallvcm-NAME.json, each the equivalent of one `smallvcm -s K` scene (see
 bench/scenes/README.md). An algorithm pair ALG=INTEGRATOR runs `smallvcm -s K -a ALG -i N` and
@@ -68,10 +68,17 @@ def run_smallvcm(exe, scene_id, alg, iterations, threads, preexec, out):
     return wall, cpu, (float(m.group(1)) if m else None), cmd
 
 
+# neumann's integrators that merge, and take SmallVCM's merging radius through --merge-radius.
+MERGING = ("vcm", "bpm", "sppm", "ppm")
+MERGE_RADIUS = None  # set from --merge-radius
+
+
 def run_neumann(exe, scene, integrator, spp, threads, preexec, out, seed=None):
     stats = out + ".json"
     cmd = [exe, "render", scene, "--integrator", integrator, "--spp", str(spp), "--threads", str(threads),
            "-o", out, "--stats", stats, "--quiet"]
+    if MERGE_RADIUS is not None and integrator in MERGING:
+        cmd += ["--param", f"radius={MERGE_RADIUS}"]
     if seed is not None:
         cmd += ["--seed", str(seed)]
     wall, cpu, _ = timed(cmd, None, preexec)
@@ -117,7 +124,12 @@ def main():
     ap.add_argument("--ref-spp", default="1024", help="N for every integrator, or INTEGRATOR=N,...")
     ap.add_argument("--ref-dir", default=None, help="folder for the references; existing ones are reused")
     ap.add_argument("--keep", default=None, help="folder to keep the images in (default: a temporary one)")
+    ap.add_argument("--merge-radius", type=float, default=0.0067,
+                    help="merging radius given to neumann's vcm, bpm, sppm and ppm: SmallVCM's default, 0.003 "
+                         "times its scene radius (2.22 for these boxes); 0 = neumann's own default")
     a = ap.parse_args()
+    global MERGE_RADIUS
+    MERGE_RADIUS = a.merge_radius if a.merge_radius > 0 else None
 
     if not a.smallvcm or not (os.path.isfile(a.smallvcm) and os.access(a.smallvcm, os.X_OK)):
         sys.exit(f"SmallVCM binary not found ({a.smallvcm or 'no --smallvcm given'}): clone "
