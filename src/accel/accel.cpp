@@ -33,6 +33,9 @@ constexpr KindName k_names[] = {{AccelKind::BruteForce, "bruteforce"}, {AccelKin
                                 {AccelKind::Embree, "embree"}};
 }  // namespace
 
+bool Accel::intersect_counted(const Ray& ray, Hit& hit, TraversalCounts&) const { return intersect(ray, hit); }
+bool Accel::occluded_counted(const Ray& ray, TraversalCounts&) const { return occluded(ray); }
+
 bool parse_accel_kind(const std::string& name, AccelKind& out) {
     for (const auto& k : k_names)
         if (name == k.name) { out = k.kind; return true; }

@@ -36,6 +36,32 @@ struct AccelStats {
     int max_depth = 0;
 };
 
+/// The shape of a built structure, walked on demand (neumann info --accel-stats).
+struct AccelStructureStats {
+    uint64_t inner_nodes = 0;
+    uint64_t leaves = 0;
+    uint64_t empty_leaves = 0;
+    uint64_t references = 0;                  // triangle references in the leaves (>= triangles with splits)
+    std::vector<uint64_t> leaves_at_depth;    // [d]: leaves at depth d (the root's depth is 0)
+    std::vector<uint64_t> leaves_of_size;     // [n]: leaves holding n triangles
+    std::string depth_unit;                   // what one level is ("8-wide node", "kD split")
+    std::string build_cost_model;             // the constants the build's SAH used, in words
+};
+
+/// What traversals did, counted inside the kernels themselves (Accel::intersect_counted); the
+/// kernels are instantiated a second time with the counting on, so intersect() pays nothing.
+struct TraversalCounts {
+    uint64_t nodes = 0;      // nodes visited: inner nodes and leaves (kD-tree: every node stepped through)
+    uint64_t boxes = 0;      // ray-box tests: BVH child boxes, kD-tree root box and leaf block boxes
+    uint64_t triangles = 0;  // ray-triangle tests: the triangles of every block tested (8 lanes, one SIMD test)
+    uint64_t cells = 0;      // kD-tree leaves (cells) entered, empty ones included; 0 elsewhere
+    TraversalCounts& operator+=(const TraversalCounts& o) {
+        nodes += o.nodes; boxes += o.boxes; triangles += o.triangles; cells += o.cells;
+        return *this;
+    }
+    bool operator==(const TraversalCounts&) const = default;
+};
+
 struct AccelOptions {
     int threads = 0;  // 0 = the pool's setting
 };
@@ -48,7 +74,14 @@ class Accel {
     virtual bool intersect(const Ray& ray, Hit& hit) const = 0;
     /// Any hit with t in [ray.tmin, ray.tmax]; exits at the first one found.
     virtual bool occluded(const Ray& ray) const = 0;
+    /// intersect() and occluded() with the same result, adding what the traversal did to counts.
+    /// Structures that cannot count (Embree) answer the query and leave counts untouched, and
+    /// can_count() says so.
+    virtual bool intersect_counted(const Ray& ray, Hit& hit, TraversalCounts& counts) const;
+    virtual bool occluded_counted(const Ray& ray, TraversalCounts& counts) const;
+    virtual bool can_count() const { return false; }
     virtual AccelStats stats() const = 0;
+    virtual AccelStructureStats structure_stats() const = 0;
     virtual Bounds3f bounds() const = 0;
     virtual const char* name() const = 0;
 };

@@ -3,6 +3,7 @@
 #include "accel/brute_force.h"
 
 #include <chrono>
+#include "accel/brute_force_kernel.h"
 #include "accel/build_input.h"
 
 namespace neumann::detail {
@@ -26,35 +27,29 @@ class BruteForce final : public Accel {
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
 
-    bool intersect(const Ray& ray, Hit& hit) const override {
-        if (!ray_is_traceable(ray)) return false;
-        const RayShear s(ray);
-        float tmax = ray.tmax;
-        bool found = false;
-        for (size_t i = 0; i < prims_.size(); ++i) {
-            TriangleHit th;
-            if (intersect_triangle(s, verts_[3 * i], verts_[3 * i + 1], verts_[3 * i + 2], ray.tmin, tmax, th) &&
-                (!found || th.t < tmax)) {
-                tmax = th.t;
-                hit = {th.t, prims_[i], th.u, th.v};
-                found = true;
-            }
-        }
-        return found;
+    bool intersect(const Ray& ray, Hit& hit) const override { return bf_kernel::intersect(prims_, verts_, ray, hit); }
+    bool occluded(const Ray& ray) const override { return bf_kernel::occluded(verts_, prims_.size(), ray); }
+    bool intersect_counted(const Ray& ray, Hit& hit, TraversalCounts& c) const override {
+        return brute_force_intersect_counted(prims_, verts_, ray, hit, c);
     }
-
-    bool occluded(const Ray& ray) const override {
-        if (!ray_is_traceable(ray)) return false;
-        const RayShear s(ray);
-        for (size_t i = 0; i < prims_.size(); ++i) {
-            TriangleHit th;
-            if (intersect_triangle(s, verts_[3 * i], verts_[3 * i + 1], verts_[3 * i + 2], ray.tmin, ray.tmax, th))
-                return true;
-        }
-        return false;
+    bool occluded_counted(const Ray& ray, TraversalCounts& c) const override {
+        return brute_force_occluded_counted(verts_, prims_.size(), ray, c);
     }
+    bool can_count() const override { return true; }
 
     AccelStats stats() const override { return stats_; }
+    AccelStructureStats structure_stats() const override {
+        AccelStructureStats s;
+        s.leaves = 1;
+        s.empty_leaves = prims_.empty();
+        s.references = prims_.size();
+        s.leaves_at_depth = {1};
+        s.leaves_of_size.assign(prims_.size() + 1, 0);
+        s.leaves_of_size[prims_.size()] = 1;
+        s.depth_unit = "none (one list)";
+        s.build_cost_model = "none: every triangle is tested against every ray";
+        return s;
+    }
     Bounds3f bounds() const override { return bounds_; }
     const char* name() const override { return "bruteforce"; }
 

@@ -1,84 +1,12 @@
-// Scalar traversal of the 8-wide BVH, the fallback for CPUs without AVX2. Same algorithm as the
-// AVX2 kernel (bvh_traverse_avx2.cpp): octant-selected slabs, NaN-tolerant min/max, children
-// visited nearest first, stack entries carry their entry distance so stale ones are skipped.
-#include "accel/bvh_wide.h"
+// Scalar 8-wide BVH traversal (the fallback for CPUs without AVX2): the plain entry points of the kernel in bvh_kernel_scalar.h.
+#include "accel/bvh_kernel_scalar.h"
 
 namespace neumann::detail {
-namespace {
 
-// Robust slab test (Ize 2013): widening tfar by 1 + 2 gamma(3) covers the rounding of (p - o) / d.
-constexpr float k_tfar_scale = 1 + 2 * gamma_bound(3);
-// The triangle test rounds t too: boxes are culled against tmax widened by a few ulps, so a
-// triangle whose computed t equals tmax (an inclusive bound) is still reached.
-constexpr float k_tmax_slack = 0x1p-17f;
-
-// min/max that ignore a NaN first argument (0 * inf when the origin lies on a slab of a
-// zero-direction axis): the slab then does not constrain the interval, which is conservative.
-inline float max_keep(float a, float acc) { return a > acc ? a : acc; }
-inline float min_keep(float a, float acc) { return a < acc ? a : acc; }
-
-struct Entry {
-    int32_t node;
-    float t;
-};
-
-template <bool AnyHit>
-bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit) {
-    if (!ray_is_traceable(ray) || bvh.nodes.empty()) return false;
-    const RayShear shear(ray);
-    const Vec3f inv{1.0f / ray.d.x, 1.0f / ray.d.y, 1.0f / ray.d.z};
-    const int near_row[3] = {std::signbit(ray.d.x) ? 1 : 0, std::signbit(ray.d.y) ? 3 : 2, std::signbit(ray.d.z) ? 5 : 4};
-    const int far_row[3] = {near_row[0] ^ 1, near_row[1] ^ 1, near_row[2] ^ 1};
-    float tmax = ray.tmax;
-    bool found = false;
-    Entry stack[k_bvh8_stack];
-    int sp = 0;
-    int32_t cur = 0;
-    for (;;) {
-        if (!bvh8_is_leaf(cur)) {
-            const Bvh8Node& n = bvh.nodes[size_t(cur)];
-            Entry hits[8];
-            int nh = 0;
-            for (int i = 0; i < 8; ++i) {
-                float tn = ray.tmin, tf = tmax + std::abs(tmax) * k_tmax_slack;
-                for (int a = 2; a >= 0; --a) {
-                    tn = max_keep((n.b[near_row[a]][i] - ray.o[a]) * inv[a], tn);
-                    tf = min_keep((n.b[far_row[a]][i] - ray.o[a]) * inv[a], tf);
-                }
-                if (tn <= tf * k_tfar_scale) hits[nh++] = {n.child[i], tn};
-            }
-            if (nh == 0) goto pop;
-            // Nearest first: sort by distance, push the far ones, descend into the nearest.
-            for (int i = 1; i < nh; ++i)
-                for (int j = i; j > 0 && hits[j].t > hits[j - 1].t; --j) std::swap(hits[j], hits[j - 1]);
-            for (int i = 0; i < nh - 1; ++i) stack[sp++] = hits[i];
-            cur = hits[nh - 1].node;
-            continue;
-        }
-        {
-            const uint32_t first = bvh8_leaf_first(cur), count = bvh8_leaf_count(cur);
-            for (uint32_t b = 0; b < count; ++b) {
-                if (intersect_block_scalar<AnyHit>(bvh.blocks[first + b], shear, ray.tmin, tmax, hit)) {
-                    if constexpr (AnyHit) return true;
-                    found = true;
-                }
-            }
-        }
-    pop:
-        for (;;) {
-            if (sp == 0) return found;
-            const Entry e = stack[--sp];
-            if (AnyHit || e.t <= (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale) { cur = e.node; break; }
-        }
-    }
-}
-
-}  // namespace
-
-bool bvh8_intersect_scalar(const Bvh8& bvh, const Ray& ray, Hit& hit) { return traverse<false>(bvh, ray, hit); }
+bool bvh8_intersect_scalar(const Bvh8& bvh, const Ray& ray, Hit& hit) { return bvh_scalar::traverse<false>(bvh, ray, hit); }
 bool bvh8_occluded_scalar(const Bvh8& bvh, const Ray& ray) {
     Hit unused;
-    return traverse<true>(bvh, ray, unused);
+    return bvh_scalar::traverse<true>(bvh, ray, unused);
 }
 
 }  // namespace neumann::detail

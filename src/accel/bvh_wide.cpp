@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <stdexcept>
+#include <fmt/format.h>
 #include "accel/bvh_build.h"
 #include "accel/cpu_features.h"
 
@@ -96,6 +97,8 @@ class WideBvh final : public Accel {
         const SimdLevel simd = simd_level();
         intersect_ = simd == SimdLevel::Avx2 ? &bvh8_intersect_avx2 : &bvh8_intersect_scalar;
         occluded_ = simd == SimdLevel::Avx2 ? &bvh8_occluded_avx2 : &bvh8_occluded_scalar;
+        intersect_counted_ = simd == SimdLevel::Avx2 ? &bvh8_intersect_avx2_counted : &bvh8_intersect_scalar_counted;
+        occluded_counted_ = simd == SimdLevel::Avx2 ? &bvh8_occluded_avx2_counted : &bvh8_occluded_scalar_counted;
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         stats_.node_count = bvh_.nodes.size() + stats_.leaf_count;
         stats_.bytes = bvh_.nodes.size() * sizeof(Bvh8Node) + bvh_.blocks.size() * sizeof(TriBlock8);
@@ -106,7 +109,48 @@ class WideBvh final : public Accel {
 
     bool intersect(const Ray& ray, Hit& hit) const override { return intersect_(bvh_, ray, hit); }
     bool occluded(const Ray& ray) const override { return occluded_(bvh_, ray); }
+    bool intersect_counted(const Ray& ray, Hit& hit, TraversalCounts& c) const override {
+        return intersect_counted_(bvh_, ray, hit, c);
+    }
+    bool occluded_counted(const Ray& ray, TraversalCounts& c) const override { return occluded_counted_(bvh_, ray, c); }
+    bool can_count() const override { return true; }
     AccelStats stats() const override { return stats_; }
+    AccelStructureStats structure_stats() const override {
+        AccelStructureStats s;
+        s.depth_unit = "8-wide node";
+        const BvhBuildOptions bo;
+        s.build_cost_model = fmt::format(
+            "binned SAH on the binary tree, traversal {:g}, {:g} per started block of 8 triangles, leaves of at most {} "
+            "triangles{}; collapsed to 8-wide nodes",
+            bo.traversal_cost, bo.block_cost, bo.max_leaf_size,
+            spatial_ ? fmt::format(", spatial splits (alpha {:g}, duplication budget {:g})", bo.spatial_alpha, bo.duplication_budget) : "");
+        if (bvh_.nodes.empty()) return s;
+        auto bump = [](std::vector<uint64_t>& v, size_t i) {
+            if (v.size() <= i) v.resize(i + 1, 0);
+            ++v[i];
+        };
+        std::vector<std::pair<int32_t, int>> todo{{0, 0}};
+        while (!todo.empty()) {
+            const auto [index, depth] = todo.back();
+            todo.pop_back();
+            ++s.inner_nodes;
+            const Bvh8Node& n = bvh_.nodes[size_t(index)];
+            for (int i = 0; i < 8; ++i) {
+                const int32_t c = n.child[i];
+                if (c == ~int32_t(0)) continue;
+                if (!bvh8_is_leaf(c)) { todo.push_back({c, depth + 1}); continue; }
+                uint64_t tris = 0;
+                for (uint32_t b = 0; b < bvh8_leaf_count(c); ++b)
+                    for (int lane = 0; lane < k_block_width; ++lane)
+                        tris += bvh_.blocks[bvh8_leaf_first(c) + b].prim[lane] != invalid_prim;
+                ++s.leaves;
+                s.references += tris;
+                bump(s.leaves_at_depth, size_t(depth + 1));
+                bump(s.leaves_of_size, size_t(tris));
+            }
+        }
+        return s;
+    }
     Bounds3f bounds() const override { return bounds_; }
     const char* name() const override { return spatial_ ? "bvh-sbvh" : "bvh"; }
 
@@ -114,6 +158,8 @@ class WideBvh final : public Accel {
     Bvh8 bvh_;
     bool (*intersect_)(const Bvh8&, const Ray&, Hit&) = nullptr;
     bool (*occluded_)(const Bvh8&, const Ray&) = nullptr;
+    bool (*intersect_counted_)(const Bvh8&, const Ray&, Hit&, TraversalCounts&) = nullptr;
+    bool (*occluded_counted_)(const Bvh8&, const Ray&, TraversalCounts&) = nullptr;
     bool spatial_;
     Bounds3f bounds_;
     AccelStats stats_;

@@ -28,12 +28,23 @@ struct Bvh8 {
 inline bool bvh8_is_leaf(int32_t c) { return c < 0; }
 inline uint32_t bvh8_leaf_first(int32_t c) { return uint32_t(~c) >> 4; }
 inline uint32_t bvh8_leaf_count(int32_t c) { return uint32_t(~c) & 15u; }
+/// The slots of a node that hold a child (unused ones hold ~0, an empty leaf).
+inline uint32_t bvh8_child_count(const Bvh8Node& n) {
+    uint32_t k = 0;
+    for (int i = 0; i < 8; ++i) k += n.child[i] != ~int32_t(0);
+    return k;
+}
 
 // Kernels (bvh_traverse_scalar.cpp, bvh_traverse_avx2.cpp).
 bool bvh8_intersect_scalar(const Bvh8& bvh, const Ray& ray, Hit& hit);
 bool bvh8_occluded_scalar(const Bvh8& bvh, const Ray& ray);
 bool bvh8_intersect_avx2(const Bvh8& bvh, const Ray& ray, Hit& hit);
 bool bvh8_occluded_avx2(const Bvh8& bvh, const Ray& ray);
+// The same kernels counting what they do (traversal_counter.h).
+bool bvh8_intersect_scalar_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalCounts& counts);
+bool bvh8_occluded_scalar_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
+bool bvh8_intersect_avx2_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalCounts& counts);
+bool bvh8_occluded_avx2_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
 
 std::unique_ptr<Accel> build_wide_bvh(const TriangleInput& input, const AccelOptions& options, bool spatial_splits);
 

@@ -97,6 +97,12 @@ class EmbreeAccel final : public Accel {
     }
 
     AccelStats stats() const override { return stats_; }
+    AccelStructureStats structure_stats() const override {
+        AccelStructureStats s;
+        s.depth_unit = "not available (Embree's nodes are opaque)";
+        s.build_cost_model = "Embree's own";
+        return s;
+    }
     Bounds3f bounds() const override { return bounds_; }
     const char* name() const override { return "embree"; }
 

@@ -45,6 +45,11 @@ bool kd_intersect_scalar(const KdTree& kd, const Ray& ray, Hit& hit);
 bool kd_occluded_scalar(const KdTree& kd, const Ray& ray);
 bool kd_intersect_avx2(const KdTree& kd, const Ray& ray, Hit& hit);
 bool kd_occluded_avx2(const KdTree& kd, const Ray& ray);
+// The same kernels counting what they do (traversal_counter.h).
+bool kd_intersect_scalar_counted(const KdTree& kd, const Ray& ray, Hit& hit, TraversalCounts& counts);
+bool kd_occluded_scalar_counted(const KdTree& kd, const Ray& ray, TraversalCounts& counts);
+bool kd_intersect_avx2_counted(const KdTree& kd, const Ray& ray, Hit& hit, TraversalCounts& counts);
+bool kd_occluded_avx2_counted(const KdTree& kd, const Ray& ray, TraversalCounts& counts);
 
 std::unique_ptr<Accel> build_kdtree(const TriangleInput& input, const AccelOptions& options);
 

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <fmt/format.h>
 #include "accel/clip.h"
 #include "accel/cpu_features.h"
 #include "accel/kdtree.h"
@@ -313,6 +314,8 @@ class KdAccel final : public Accel {
         const bool avx2 = simd_level() == SimdLevel::Avx2;
         intersect_ = avx2 ? &kd_intersect_avx2 : &kd_intersect_scalar;
         occluded_ = avx2 ? &kd_occluded_avx2 : &kd_occluded_scalar;
+        intersect_counted_ = avx2 ? &kd_intersect_avx2_counted : &kd_intersect_scalar_counted;
+        occluded_counted_ = avx2 ? &kd_occluded_avx2_counted : &kd_occluded_scalar_counted;
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         stats_.node_count = kd_.nodes.size();
         stats_.bytes = kd_.nodes.size() * sizeof(KdNode) + kd_.blocks.size() * sizeof(TriBlock8) +
@@ -322,7 +325,46 @@ class KdAccel final : public Accel {
 
     bool intersect(const Ray& ray, Hit& hit) const override { return intersect_(kd_, ray, hit); }
     bool occluded(const Ray& ray) const override { return occluded_(kd_, ray); }
+    bool intersect_counted(const Ray& ray, Hit& hit, TraversalCounts& c) const override {
+        return intersect_counted_(kd_, ray, hit, c);
+    }
+    bool occluded_counted(const Ray& ray, TraversalCounts& c) const override { return occluded_counted_(kd_, ray, c); }
+    bool can_count() const override { return true; }
     AccelStats stats() const override { return stats_; }
+    AccelStructureStats structure_stats() const override {
+        AccelStructureStats s;
+        s.depth_unit = "kD split";
+        s.build_cost_model = fmt::format(
+            "SAH with traversal {:g}, {:g} per started block of 8 triangles, empty-space bonus {:g}; depth limit "
+            "8 + 1.3 log2 N",
+            k_traversal_cost, k_block_cost, k_empty_bonus);
+        if (kd_.nodes.empty()) return s;
+        auto bump = [](std::vector<uint64_t>& v, size_t i) {
+            if (v.size() <= i) v.resize(i + 1, 0);
+            ++v[i];
+        };
+        std::vector<std::pair<uint32_t, int>> todo{{0u, 0}};
+        while (!todo.empty()) {
+            const auto [index, depth] = todo.back();
+            todo.pop_back();
+            const KdNode& n = kd_.nodes[index];
+            if (!n.is_leaf()) {
+                ++s.inner_nodes;
+                todo.push_back({n.above(), depth + 1});
+                todo.push_back({index + 1, depth + 1});
+                continue;
+            }
+            uint64_t tris = 0;
+            for (uint32_t b = 0; b < n.count(); ++b)
+                for (int lane = 0; lane < k_block_width; ++lane) tris += kd_.blocks[n.first + b].prim[lane] != invalid_prim;
+            ++s.leaves;
+            s.empty_leaves += tris == 0;
+            s.references += tris;
+            bump(s.leaves_at_depth, size_t(depth));
+            bump(s.leaves_of_size, size_t(tris));
+        }
+        return s;
+    }
     Bounds3f bounds() const override { return kd_.bounds; }
     const char* name() const override { return "kdtree"; }
 
@@ -330,6 +372,8 @@ class KdAccel final : public Accel {
     KdTree kd_;
     bool (*intersect_)(const KdTree&, const Ray&, Hit&) = nullptr;
     bool (*occluded_)(const KdTree&, const Ray&) = nullptr;
+    bool (*intersect_counted_)(const KdTree&, const Ray&, Hit&, TraversalCounts&) = nullptr;
+    bool (*occluded_counted_)(const KdTree&, const Ray&, TraversalCounts&) = nullptr;
     AccelStats stats_;
 };
 

@@ -5,6 +5,7 @@
 // (kdtree_traverse.cpp) and the AVX2 kernel (kdtree_traverse_avx2.cpp), picked at run time.
 #pragma once
 #include "accel/kdtree.h"
+#include "accel/traversal_counter.h"
 
 namespace neumann::detail {
 
@@ -30,10 +31,11 @@ inline float kd_box_tfar(float cell_tmax, float best) {
 /// [first, first + count) whose boxes the ray enters inside the cell [cell_tmin, cell_tmax],
 /// for t in [ray.tmin, best]; narrows best and fills hit on a closer hit (closest hit), or
 /// returns true at the first hit (any hit). Hits outside the cell are accepted: they are as valid
-/// as the ones inside.
-template <bool AnyHit, class LeafTest>
-bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const LeafTest& test_leaf) {
+/// as the ones inside. count: no counter, or one (traversal_counter.h).
+template <bool AnyHit, class LeafTest, class... Counter>
+bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const LeafTest& test_leaf, const Counter&... count) {
     if (!ray_is_traceable(ray) || kd.nodes.empty()) return false;
+    (count.boxes(1), ...);  // the root box
     const float o[3] = {ray.o.x, ray.o.y, ray.o.z}, d[3] = {ray.d.x, ray.d.y, ray.d.z};
     // 1 / +-0 = +-inf: a plane parallel to the ray then lies at +-inf (NaN when the origin lies in
     // it, which visits both sides), so the inner loop needs no zero-direction branch.
@@ -68,6 +70,7 @@ bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const LeafTest& tes
     for (;;) {
         KdNode n = nodes[cur];
         while (!n.is_leaf()) {
+            (count.node(), ...);
             // The plane distance is widened to [tp_lo, tp_hi] by k_kd_widen; products with
             // positive constants keep the +-inf of a plane parallel to the ray and the NaN of one
             // holding its origin (which visits both sides). Branches, not selects: they predict
@@ -111,6 +114,8 @@ bool kd_traverse(const KdTree& kd, const Ray& ray, Hit& hit, const LeafTest& tes
             }
             n = nodes[cur];
         }
+        (count.node(), ...);
+        (count.cell(), ...);
         if (n.count() != 0 && test_leaf(n.first, n.count(), tmin, tmax, best, hit)) {
             if constexpr (AnyHit) return true;
             found = true;

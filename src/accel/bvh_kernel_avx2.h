@@ -1,0 +1,110 @@
+// AVX2 traversal of the 8-wide BVH: one pass of eight slab tests per node with the near and far
+// rows chosen by the ray octant, nearest-first order by entry distance, a stack of (node, distance)
+// so entries farther than the current hit are dropped, and the SIMD watertight test on leaf blocks.
+// The kernel is a template over a pack of counters (traversal_counter.h): bvh_traverse_avx2.cpp
+// instantiates it without counting, bvh_traverse_counted_avx2.cpp with counting, in a translation
+// unit of its own, so that the counting copy leaves the inlining of the plain one as it was.
+#pragma once
+#include <immintrin.h>
+#include "accel/bvh_wide.h"
+#include "accel/traversal_counter.h"
+#include "accel/tri_block_avx2.h"
+#include "accel/traversal_counter.h"
+
+namespace neumann::detail {
+// Internal to each including translation unit, as the kernel was when it lived in one file.
+namespace bvh_avx2 {
+namespace {
+
+constexpr float k_tfar_scale = 1 + 2 * gamma_bound(3);  // Ize 2013, see bvh_traverse_scalar.cpp
+constexpr float k_tmax_slack = 0x1p-17f;                // see bvh_traverse_scalar.cpp
+
+struct Entry {
+    int32_t node;
+    float t;
+};
+
+template <bool AnyHit, class... Counter>
+bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count) {
+    if (!ray_is_traceable(ray) || bvh.nodes.empty()) return false;
+    const RayShear shear(ray);
+    const RayShear8 shear8(shear);
+    const __m256 ox = _mm256_set1_ps(ray.o.x), oy = _mm256_set1_ps(ray.o.y), oz = _mm256_set1_ps(ray.o.z);
+    const __m256 ix = _mm256_set1_ps(1.0f / ray.d.x), iy = _mm256_set1_ps(1.0f / ray.d.y),
+                 iz = _mm256_set1_ps(1.0f / ray.d.z);
+    const int nx = std::signbit(ray.d.x) ? 1 : 0, ny = std::signbit(ray.d.y) ? 3 : 2, nz = std::signbit(ray.d.z) ? 5 : 4;
+    const int fx = nx ^ 1, fy = ny ^ 1, fz = nz ^ 1;
+    const __m256 tmin8 = _mm256_set1_ps(ray.tmin);
+    const __m256 scale8 = _mm256_set1_ps(k_tfar_scale);
+    float tmax = ray.tmax;
+    bool found = false;
+    Entry stack[k_bvh8_stack];
+    int sp = 0;
+    int32_t cur = 0;
+    for (;;) {
+        if (!bvh8_is_leaf(cur)) {
+            const Bvh8Node& n = bvh.nodes[size_t(cur)];
+            (count.node(), ...);
+            (count.boxes(bvh8_child_count(n)), ...);
+            // _mm256_max_ps(a, acc) returns acc when a is NaN (0 * inf on a zero-direction axis).
+            __m256 tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[nz]), oz), iz), tmin8);
+            tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[ny]), oy), iy), tn);
+            tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[nx]), ox), ix), tn);
+            __m256 tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fz]), oz), iz), _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack));
+            tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fy]), oy), iy), tf);
+            tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fx]), ox), ix), tf);
+            unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(tn, _mm256_mul_ps(tf, scale8), _CMP_LE_OQ)));
+            if (mask == 0) goto pop;
+            if ((mask & (mask - 1)) == 0) {  // one child: no sorting, no stack
+                cur = n.child[__builtin_ctz(mask)];
+                continue;
+            }
+            alignas(32) float td[8];
+            _mm256_store_ps(td, tn);
+            if constexpr (AnyHit) {
+                // Any hit: no ordering (sorting by distance measured slower for shadow rays).
+                const int first = __builtin_ctz(mask);
+                for (mask &= mask - 1; mask; mask &= mask - 1) {
+                    const int i = __builtin_ctz(mask);
+                    stack[sp++] = {n.child[i], td[i]};
+                }
+                cur = n.child[first];
+                continue;
+            } else {
+                // Push in decreasing distance so the nearest is popped next; insertion sort on the
+                // stack top, typically two to four entries.
+                const int base = sp;
+                for (; mask; mask &= mask - 1) {
+                    const int i = __builtin_ctz(mask);
+                    const Entry e{n.child[i], td[i]};
+                    int j = sp++;
+                    while (j > base && stack[j - 1].t < e.t) { stack[j] = stack[j - 1]; --j; }
+                    stack[j] = e;
+                }
+                cur = stack[--sp].node;
+                continue;
+            }
+        }
+        {
+            const uint32_t first = bvh8_leaf_first(cur), blocks = bvh8_leaf_count(cur);
+            (count.node(), ...);
+            for (uint32_t b = 0; b < blocks; ++b) {
+                (count.block(bvh.blocks[first + b]), ...);
+                if (intersect_block_avx2<AnyHit>(bvh.blocks[first + b], shear8, ray.tmin, tmax, hit)) {
+                    if constexpr (AnyHit) return true;
+                    found = true;
+                }
+            }
+        }
+    pop:
+        for (;;) {
+            if (sp == 0) return found;
+            const Entry e = stack[--sp];
+            if (AnyHit || e.t <= (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale) { cur = e.node; break; }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace bvh_avx2
+}  // namespace neumann::detail
