@@ -111,6 +111,9 @@ class Integrator {
     virtual ~Integrator() = default;
     virtual RenderResult render(const Scene& scene, const RenderOptions& options) const = 0;
     virtual const char* name() const = 0;
+    /// True when the image is a false-colour picture (the cost view's heat map), not radiance:
+    /// an 8-bit output then shows it as it is, with no exposure or tone curve.
+    virtual bool false_color_image() const { return false; }
 };
 
 class ParamSet;

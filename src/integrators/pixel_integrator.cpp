@@ -57,7 +57,10 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
 
     Film film(width, height);
     const LayerLayout layout = layer_layout(options.layers);
-    if (layout.count > 0) film.enable_channels(layout.count);
+    const std::vector<std::string> own_layers = sample_layer_names();
+    const int own_count = int(own_layers.size());
+    const int channel_count = layout.count + own_count;  // the integrator's own layers after the driver's
+    if (channel_count > 0) film.enable_channels(channel_count);
     film.enable_saves();
     std::vector<Film*> films{&film};
     for (Film* f : extra_splat_films()) films.push_back(f);
@@ -149,7 +152,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             // ray of the default sample_pixel (and BDPT's), whatever the integrator does with its
             // own sampler, and the image stays bit for bit what it is without layers.
             Sampler layer_sampler(options.sampler, sampler_spp, options.seed);
-            double layer_values[LayerLayout::max_count] = {};
+            std::vector<double> layer_values(size_t(channel_count), 0.0);
+            if (own_count > 0) ctx.sample_layers = layer_values.data() + layout.count;
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
                     // Checked per pixel, so that Ctrl-C is answered within a fraction of a second
@@ -158,12 +162,13 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                     const int px = window.x0 + x, py = window.y0 + y;
                     for (int s = first; s < first + n; ++s) {
                         rec.next_sample();
+                        if (own_count > 0) std::fill(layer_values.begin() + layout.count, layer_values.end(), 0.0);
                         sampler.start_pixel_sample(px, py, s);
                         Spectrum L = sample_pixel(px, py, s, sampler, ctx);
                         if (!L.is_valid()) { ++c.invalid; L = Spectrum(0.0f); }
                         L = clamp_max_component(L, options.clamp);  // splats: clamped by the recorder
                         film.add_sample(x, y, L);
-                        if (layout.count == 0) continue;
+                        if (channel_count == 0) continue;
                         if (layout.first_hit) {
                             layer_sampler.start_pixel_sample(px, py, s);
                             const Vec2f offset = filter.sample_offset(layer_sampler.get_pixel_2d());
@@ -171,11 +176,11 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
                             const Ray ray = scene.camera.generate_ray(
                                 {float(px) + 0.5f + offset.x, float(py) + 0.5f + offset.y}, lens);
                             ++c.rays;
-                            first_hit_values(scene, ray, layout, layer_values);
+                            first_hit_values(scene, ray, layout, layer_values.data());
                         }
                         if (layout.squares >= 0)
                             for (int k = 0; k < 3; ++k) layer_values[layout.squares + k] = double(L[k]) * double(L[k]);
-                        film.add_channels(x, y, layer_values);
+                        film.add_channels(x, y, layer_values.data());
                     }
                 }
             rec.finish();
@@ -247,6 +252,15 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
     complete_image(result.image);
     if (layout.count > 0) result.layers = develop_layers(film, layout, spp_done);
+    {
+        const size_t pixels = size_t(width) * size_t(height);
+        const double n = double(std::max(spp_done, 1));
+        for (int k = 0; k < own_count; ++k) {
+            ImageChannel c{own_layers[size_t(k)], std::vector<float>(pixels)};
+            for (size_t i = 0; i < pixels; ++i) c.values[i] = float(film.channel_sum(i, layout.count + k) / n);
+            result.layers.push_back(std::move(c));
+        }
+    }
     result.spp = spp_done;
     result.seconds = elapsed();
     result.samples = uint64_t(spp_done) * uint64_t(width) * uint64_t(height);

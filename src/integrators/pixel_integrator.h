@@ -26,6 +26,9 @@ struct PixelContext {
     SplatRecorder& splats;
     PathCounters& counters;
     int sampler_spp;   // the samples per pixel the pixel sampler was built for
+    /// The sample's values of the integrator's own layers (sample_layer_names()), zeroed before
+    /// each sample; nullptr when it declares none.
+    double* sample_layers = nullptr;
 };
 
 /// One pass of the driver: samples [first_sample, first_sample + samples) of every pixel.
@@ -61,6 +64,11 @@ class PixelIntegrator : public Integrator {
     /// The most samples per pixel one pass may take. Iteration-based integrators (the photon
     /// family, VCM) return 1: a pass is then one iteration, with its own begin_pass and end_pass.
     virtual int max_pass_samples() const { return 4096; }
+
+    /// Names (EXR channels) of per-sample values the integrator writes to ctx.sample_layers in
+    /// sample_pixel; each becomes a layer of the result, the mean over the pixel's samples. The
+    /// default declares none.
+    virtual std::vector<std::string> sample_layer_names() const { return {}; }
 
     /// A few words for the progress line after each pass (SPPM: the current radius); empty: none.
     virtual std::string pass_status() const { return {}; }

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "integrators/bdpt.h"
+#include "integrators/cost_view.h"
 #include "integrators/debug_views.h"
 #include "integrators/light_tracer.h"
 #include "integrators/mlt/erpt.h"
@@ -61,6 +62,8 @@ const std::vector<IntegratorEntry>& integrator_table() {
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},
+        {"cost", "traversal cost: nodes, boxes, triangles, cells per camera ray or path, as a heat map and EXR layers",
+         make<CostIntegrator>, CostIntegrator::params, true},
     };
     return table;
 }
@@ -93,7 +96,7 @@ std::string describe_integrators() {
         out += fmt::format("{:<8} {}\n", e.name, e.description);
         ParamSpec spec = e.params();
         if (e.uses_max_depth)
-            spec.insert(spec.begin(), int_param("max_depth", 8, 0, 1 << 16, "most scattering events (--max-depth; every transport integrator)"));
+            spec.insert(spec.begin(), int_param("max_depth", 8, 0, 1 << 16, "most scattering events (--max-depth; every transport integrator, and cost with path=true)"));
         if (spec.empty()) out += "           (no parameters)\n";
         for (const ParamDecl& d : spec) {
             const char* type = d.type == ParamType::String && !d.choices.empty() ? "enum" : param_type_name(d.type);

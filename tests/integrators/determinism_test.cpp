@@ -71,8 +71,9 @@ TEST_P(EveryIntegrator, BitIdenticalForAnyThreadCountPassSplitAndRerun) {
     // One sample per pass instead of passes that grow: the splats' order is fixed by the samples.
     EXPECT_EQ(differing_pixels(ref.image, render_with(scene, name, 6, 3, 2, 1).image), 0u) << name << ", passes of 1 spp";
     // Another seed changes the image: almost everywhere for the transport integrators, along
-    // edges (where the pixel's samples straddle two surfaces) for the first-hit debug views.
-    const bool transport = name != "ao" && name != "normals" && name != "albedo";
+    // edges (where the pixel's samples straddle two surfaces) for the first-hit debug views and
+    // the traversal-cost view.
+    const bool transport = name != "ao" && name != "normals" && name != "albedo" && name != "cost";
     EXPECT_GT(differing_pixels(ref.image, render_with(scene, name, 6, 4, 2).image), transport ? ref.image.pixels.size() / 4 : 10)
         << name << ": another seed must change the image";
 }

@@ -40,7 +40,7 @@ inline RenderResult render(const LoadedScene& scene, const std::string& integrat
 }
 
 /// The integrator with its defaults, but a bootstrap of 10 000 samples where it has one (the
-/// Metropolis integrators): for the tests of properties every integrator shares (bit-identity,
+/// Metropolis integrators) and the cost view's path mode: for the tests of properties every integrator shares (bit-identity,
 /// checkpoints), where the default's 100 000 would only add time.
 inline std::unique_ptr<Integrator> make_quick_integrator(const std::string& name) {
     const IntegratorEntry* e = find_integrator(name);
@@ -48,6 +48,9 @@ inline std::unique_ptr<Integrator> make_quick_integrator(const std::string& name
     ParamSet p(e->params());
     for (const ParamDecl& d : e->params())
         if (d.name == "bootstrap") p.set("bootstrap", 10000);
+    // The cost view counts whole path walks, which depend on the samples everywhere, not only the
+    // camera rays (whose counts on a few triangles hardly change with the seed).
+    if (name == "cost") p.set("path", true);
     return e->make(p);
 }
 
