@@ -34,6 +34,7 @@ struct Options {
     int repeat = 3;
     int resolution = 1024;
     bool json = false;
+    bool count = false;  // print the traversal counts summed over each ray set instead of timing
     std::string rays_file, hits_out;
 };
 
@@ -43,7 +44,7 @@ struct Options {
                  "usage: neumann-bench-accel --mesh FILE.obj|FILE.ply | --generate N\n"
                  "       [--accel bvh,bvh-sbvh,kdtree,embree,bruteforce] [--rays primary,diffuse,shadow]\n"
                  "       [--threads N] [--repeat R] [--resolution W] [--json]\n"
-                 "       [--rays-file RAYS.bin --hits-out HITS.bin]\n");
+                 "       [--rays-file RAYS.bin --hits-out HITS.bin] [--count]\n");
     std::exit(k_exit_usage);
 }
 
@@ -84,6 +85,7 @@ Options parse_args(int argc, char** argv) {
         else if (a == "--repeat") o.repeat = int(parse_int(a, value(), 1, 1000));
         else if (a == "--resolution") o.resolution = int(parse_int(a, value(), 1, 16384));
         else if (a == "--json") o.json = true;
+        else if (a == "--count") o.count = true;
         else if (a == "--rays-file") o.rays_file = value();
         else if (a == "--hits-out") o.hits_out = value();
         else if (a == "--help" || a == "-h") usage_error("help requested");
@@ -206,6 +208,27 @@ bool read_rays_file(const std::string& path, std::vector<Ray>& rays, std::string
     return true;
 }
 
+// --- traversal counts ---------------------------------------------------------------------------
+
+/// The counts of every ray of the set summed (closest hit, or any hit for shadow rays), in chunks
+/// whose sums are added in order, so the total does not depend on the threads.
+TraversalCounts count_traversals(const Accel& a, const std::vector<Ray>& rays, bool any_hit) {
+    constexpr int64_t chunk = 4096;
+    const int64_t chunks = (int64_t(rays.size()) + chunk - 1) / chunk;
+    std::vector<TraversalCounts> sums(static_cast<size_t>(chunks));
+    parallel_for(0, chunks, [&](int64_t c) {
+        const size_t end = std::min(rays.size(), size_t(c + 1) * chunk);
+        for (size_t i = size_t(c) * chunk; i < end; ++i) {
+            Hit h;
+            if (any_hit) a.occluded_counted(rays[i], sums[size_t(c)]);
+            else a.intersect_counted(rays[i], h, sums[size_t(c)]);
+        }
+    });
+    TraversalCounts total;
+    for (const TraversalCounts& s : sums) total += s;
+    return total;
+}
+
 // --- timing -----------------------------------------------------------------------------------
 
 struct Result {
@@ -324,6 +347,24 @@ int main(int argc, char** argv) {
             if (r == "diffuse") sets.push_back({r, rs.diffuse});
             if (r == "shadow") sets.push_back({r, rs.shadow});
         }
+    }
+
+    if (opt.count) {
+        // One line per structure and ray set: totals over the set's rays.
+        for (const auto& [set_name, rays] : sets)
+            for (size_t k = 0; k < accels.size(); ++k) {
+                if (!accels[k]->can_count()) {
+                    std::printf("counts %s %s: not available (%s does not count its traversal)\n", reports[k].name.c_str(),
+                                set_name.c_str(), reports[k].name.c_str());
+                    continue;
+                }
+                const TraversalCounts c = count_traversals(*accels[k], rays, set_name == "shadow");
+                std::printf("counts %s %s rays %zu nodes %llu boxes %llu triangles %llu cells %llu\n", reports[k].name.c_str(),
+                            set_name.c_str(), rays.size(), static_cast<unsigned long long>(c.nodes),
+                            static_cast<unsigned long long>(c.boxes), static_cast<unsigned long long>(c.triangles),
+                            static_cast<unsigned long long>(c.cells));
+            }
+        return 0;
     }
 
     for (const auto& [set_name, rays] : sets) {

@@ -128,7 +128,12 @@ int run_command(int argc, char** argv) {
     auto* info = app.add_subcommand("info", "Describe a scene (shapes, triangles, lights, materials, bounds) or the integrators");
     info->add_option("scene", info_args.scene, "Scene file: JSON, or pbrt-v4 (.pbrt)");
     info->add_flag("--integrators", info_args.integrators, "List every integrator with its parameters, types, defaults and ranges");
-    info->add_option("--accel", info_args.accel, "Acceleration structure to build and time");
+    info->add_option("--accel", info_args.accel,
+                     "Acceleration structure to build and time (with --accel-stats a comma-separated list, e.g. "
+                     "bvh,bvh-sbvh,kdtree,bruteforce)");
+    info->add_flag("--accel-stats", info_args.accel_stats,
+                   "Build each --accel structure over the scene's triangles and print its node and leaf counts, depth and "
+                   "leaf-size histograms, SAH cost, bytes per triangle and build time");
 
     CompareArgs compare_args;
     auto* compare = add_compare_command(app, compare_args);

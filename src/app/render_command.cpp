@@ -389,7 +389,7 @@ int run_render(const RenderArgs& args) {
     if (result.cancelled && !args.quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
-    const Image out_image = ext == ".png" ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
+    const Image out_image = ext == ".png" && !integrator->false_color_image() ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
     if (!result.layers.empty()) write_options.channels = &result.layers;
     if (!write_image(output, out_image, io_error, write_options)) { print_error(io_error); return 1; }
 
@@ -424,6 +424,51 @@ int run_render(const RenderArgs& args) {
     return result.cancelled ? 130 : 0;  // 130: interrupted, as shells report SIGINT
 }
 
+namespace {
+
+std::string histogram_text(const std::vector<uint64_t>& h) {
+    // "value:count" for every non-empty bin, in order.
+    std::string out;
+    for (size_t i = 0; i < h.size(); ++i)
+        if (h[i]) out += fmt::format("{}{}:{}", out.empty() ? "" : " ", i, h[i]);
+    return out.empty() ? "(none)" : out;
+}
+
+/// `info --accel-stats`: one structure built over the scene's triangles (spheres are not in it).
+void print_accel_stats(const Scene& sc, AccelKind kind) {
+    const TriangleInput input{sc.positions, sc.indices};
+    const std::unique_ptr<Accel> a = build_accel(kind, input);
+    std::printf("\naccel-stats  %s\n", accel_kind_name(kind));
+    if (!a) {
+        std::printf("  not available in this build\n");
+        return;
+    }
+    const AccelStats st = a->stats();
+    const AccelStructureStats ss = a->structure_stats();
+    const size_t tris = sc.triangle_count();
+    const bool opaque = kind == AccelKind::Embree;
+    std::printf("  build time       %.2f ms\n", st.build_ms);
+    std::printf("  memory           %zu bytes, %.1f bytes/triangle\n", st.bytes, tris ? double(st.bytes) / double(tris) : 0.0);
+    if (opaque) {
+        std::printf("  nodes            n/a (Embree keeps its tree to itself; no traversal counts either)\n");
+        return;
+    }
+    std::printf("  nodes            %llu inner, %llu leaves (%llu empty), %zu in the traversal layout\n",
+                static_cast<unsigned long long>(ss.inner_nodes), static_cast<unsigned long long>(ss.leaves),
+                static_cast<unsigned long long>(ss.empty_leaves), st.node_count);
+    std::printf("  references       %llu (%.3f per triangle), %zu triangles skipped\n",
+                static_cast<unsigned long long>(ss.references), tris ? double(ss.references) / double(tris) : 0.0,
+                st.skipped_triangles);
+    std::printf("  max depth        %d (%s)\n", st.max_depth, ss.depth_unit.c_str());
+    std::printf("  SAH cost         %.3f (traversal 1 per inner node, 1 per triangle, areas relative to the root box;\n"
+                "                   BVH: of the binary build tree before the 8-wide collapse)\n", st.sah_cost);
+    std::printf("  build cost model %s\n", ss.build_cost_model.c_str());
+    std::printf("  leaves at depth  %s\n", histogram_text(ss.leaves_at_depth).c_str());
+    std::printf("  leaf sizes       %s\n", histogram_text(ss.leaves_of_size).c_str());
+}
+
+}  // namespace
+
 int run_info(const InfoArgs& args) {
     if (args.integrators) std::fputs(describe_integrators().c_str(), stdout);
     if (args.scene.empty()) {
@@ -433,7 +478,23 @@ int run_info(const InfoArgs& args) {
     }
     Diagnostics diag;
     SceneLoadOptions load;
-    if (!parse_accel_kind(args.accel, load.accel)) {
+    std::vector<AccelKind> stats_kinds;
+    if (args.accel_stats) {
+        size_t start = 0;
+        for (;;) {
+            const size_t comma = args.accel.find(',', start);
+            const std::string name = args.accel.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+            AccelKind k;
+            if (!parse_accel_kind(name, k)) {
+                print_error("unknown --accel '" + name + "' (bvh, bvh-sbvh, kdtree, embree, bruteforce)");
+                return 2;
+            }
+            stats_kinds.push_back(k);
+            if (comma == std::string::npos) break;
+            start = comma + 1;
+        }
+        load.accel = stats_kinds.front();
+    } else if (!parse_accel_kind(args.accel, load.accel)) {
         print_error("unknown --accel '" + args.accel + "'");
         return 2;
     }
@@ -491,6 +552,7 @@ int run_info(const InfoArgs& args) {
     std::printf("settings     integrator %s, %d spp, max depth %d, sampler %s, seed %llu\n", settings.integrator.c_str(),
                 settings.spp, settings.max_depth, sampler_kind_name(settings.sampler),
                 static_cast<unsigned long long>(settings.seed));
+    for (AccelKind kind : stats_kinds) print_accel_stats(sc, kind);
     return 0;
 }
 

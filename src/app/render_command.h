@@ -30,7 +30,8 @@ struct RenderArgs {
 struct InfoArgs {
     std::string scene;                // may be empty with integrators
     bool integrators = false;         // list every integrator with its parameters
-    std::string accel = "bvh";
+    std::string accel = "bvh";        // with accel_stats: a comma-separated list
+    bool accel_stats = false;         // the shape of each structure in accel (histograms, SAH, memory)
 };
 
 int run_render(const RenderArgs& args);

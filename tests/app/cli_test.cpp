@@ -401,6 +401,50 @@ TEST(Cli, AovLayersOfAPlaneFacingTheCamera) {
     EXPECT_EQ(neumann::test::read_exr_channels(out.string()).channels.size(), 3u);
 }
 
+// The cost view writes one EXR layer per counter beside its heat map (with --aov layers too), and
+// a PNG heat map as it is, without the tone curve; Embree, which cannot count, is refused.
+TEST(Cli, CostViewWritesCountLayersAndAHeatMap) {
+    const fs::path exr = scratch("cost.exr"), png = scratch("cost.png");
+    CliRun r = run("render " + scenes + "/cornell-box.json -o " + exr.string() +
+                   " --integrator cost --spp 2 --resolution 80x60 --aov alpha -q --accel kdtree");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const neumann::test::ExrChannels e = neumann::test::read_exr_channels(exr.string());
+    std::vector<std::string> names;
+    for (const auto& [name, values] : e.channels) names.push_back(name);
+    EXPECT_EQ(names, (std::vector<std::string>{"A", "B", "G", "R", "cost.boxes", "cost.cells", "cost.nodes", "cost.triangles"}));
+    EXPECT_GT(e.at("cost.cells", 40, 30), 0.0f);
+    EXPECT_GT(e.at("cost.triangles", 40, 30), 0.0f);
+    r = run("render " + scenes + "/cornell-box.json -o " + png.string() +
+            " --integrator cost --spp 1 --resolution 80x60 -q --param counter=nodes --param path=true --max-depth 2");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(png));
+#if defined(NEU_HAVE_EMBREE)
+    r = run("render " + scenes + "/cornell-box.json -o " + png.string() + " --integrator cost --spp 1 --resolution 8x6 -q --accel embree");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("embree does not"), std::string::npos) << r.err;
+#endif
+    fs::remove(exr);
+    fs::remove(png);
+}
+
+// info --accel-stats: the shape of each structure asked for.
+TEST(Cli, InfoAccelStatsDescribesEachStructure) {
+    const fs::path out = scratch("accel_stats.txt");
+    const int status = std::system((exe + " info " + scenes + "/cornell-box.json --accel-stats --accel bvh,bvh-sbvh,kdtree,bruteforce > " +
+                                    out.string()).c_str());
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    const std::string text = slurp(out);
+    for (const char* name : {"bvh", "bvh-sbvh", "kdtree", "bruteforce"})
+        EXPECT_NE(text.find(std::string("accel-stats  ") + name + "\n"), std::string::npos) << name << "\n" << text;
+    for (const char* line : {"  build time ", "  memory ", "bytes/triangle", "  nodes ", "  references ", "  max depth ",
+                             "  SAH cost ", "  build cost model ", "  leaves at depth ", "  leaf sizes "})
+        EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+    const CliRun r = run("info " + scenes + "/cornell-box.json --accel-stats --accel bvh,octree");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("unknown --accel 'octree'"), std::string::npos) << r.err;
+    fs::remove(out);
+}
+
 TEST(Cli, StrategyImagesThatCannotBeWrittenAreWarnedAbout) {
     // Every strategy image's name taken by a folder: each write fails, the render does not.
     const fs::path dir = scratch("strategies_blocked");
@@ -425,7 +469,7 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
     const std::string depth =
         "           max_depth         int    default 8      in [0, 65536]    most scattering events (--max-depth; every "
-        "transport integrator)\n";
+        "transport integrator, and cost with path=true)\n";
     EXPECT_EQ(slurp(out),
               "path     path tracing with next-event estimation and MIS (the reference)\n" + depth +
               "           russian_roulette  bool   default true   true or false    end paths of low throughput at random (unbiased)\n"
@@ -498,7 +542,12 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "normals  shading normal at the first hit, mapped to [0, 1]\n"
               "           (no parameters)\n"
               "albedo   BSDF albedo at the first hit (emission on emitters)\n"
-              "           (no parameters)\n");
+              "           (no parameters)\n"
+              "cost     traversal cost: nodes, boxes, triangles, cells per camera ray or path, as a heat map and EXR layers\n" + depth +
+              "           counter           enum   default \"triangles\" one of nodes, boxes, triangles, cells the counter the heat map shows (every counter is an EXR layer)\n"
+              "           path              bool   default false  true or false    count whole path-tracer walks (closest hits and shadow rays, up to max_depth) instead of the camera ray\n"
+              "           scale_max         float  default 0      >= 0             the count at the top of the colour scale (0 = the image's largest pixel mean)\n"
+              "           color_bar         bool   default true   true or false    draw the colour bar with its scale under the heat map\n");
     EXPECT_EQ(run("info").code, 2);  // neither a scene nor --integrators
 }
 
