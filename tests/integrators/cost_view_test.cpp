@@ -171,6 +171,25 @@ TEST(CostView, ImageTotalsAreTheBenchTotalsOfTheSameRays) {
         EXPECT_EQ(layer_total(r, "cost.triangles", spp), direct.triangles) << name;
         EXPECT_EQ(layer_total(r, "cost.cells", spp), direct.cells) << name;
         for (const char* l : k_layers) image_totals[name][std::string(l).substr(5)] = layer_total(r, l, spp);
+        if (kind == AccelKind::Bvh) {
+            // And they are the rays the driver traces for every camera-path integrator: its depth
+            // layer, from its own camera rays, is the depth along these.
+            RenderOptions opt = options_for(scene);
+            opt.spp = spp;
+            opt.seed = 9;
+            opt.layers.depth = true;
+            const RenderResult with_depth = CostIntegrator().render(*scene.scene, opt);
+            const auto& z = layer(with_depth, "Z").values;
+            for (size_t p = 0; p < z.size(); ++p) {
+                double sum = 0;
+                for (int s = 0; s < spp; ++s) {
+                    SurfaceHit hit;
+                    const Ray& ray = rays[p * spp + size_t(s)];
+                    if (scene.scene->intersect(ray, hit)) sum += double(hit.t) * double(length(ray.d));
+                }
+                ASSERT_EQ(z[p], float(sum / spp)) << "pixel " << p;
+            }
+        }
         if (kind == AccelKind::Bvh) write_rays(rays_file, rays);
     }
     if (!have_bench) return;
