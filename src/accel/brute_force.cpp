@@ -46,7 +46,7 @@ class BruteForce final : public Accel {
         s.leaves_at_depth = {1};
         s.leaves_of_size.assign(prims_.size() + 1, 0);
         s.leaves_of_size[prims_.size()] = 1;
-        s.depth_unit = "none (one list)";
+        s.depth_unit = "one list";
         s.build_cost_model = "none: every triangle is tested against every ray";
         return s;
     }

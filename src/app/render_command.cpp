@@ -426,11 +426,24 @@ int run_render(const RenderArgs& args) {
 
 namespace {
 
+/// "value:count" for every non-empty bin, in order; beyond 16 values, bins of powers of two
+/// ("0", "1", "2-3", "4-7", ...) so that a histogram of leaf sizes stays one line.
 std::string histogram_text(const std::vector<uint64_t>& h) {
-    // "value:count" for every non-empty bin, in order.
     std::string out;
-    for (size_t i = 0; i < h.size(); ++i)
-        if (h[i]) out += fmt::format("{}{}:{}", out.empty() ? "" : " ", i, h[i]);
+    auto add = [&](const std::string& label, uint64_t n) {
+        if (n) out += fmt::format("{}{}:{}", out.empty() ? "" : " ", label, n);
+    };
+    if (h.size() <= 17) {
+        for (size_t i = 0; i < h.size(); ++i) add(std::to_string(i), h[i]);
+    } else {
+        add("0", h[0]);
+        for (size_t lo = 1; lo < h.size(); lo *= 2) {
+            const size_t hi = std::min(2 * lo, h.size()) - 1;
+            uint64_t n = 0;
+            for (size_t i = lo; i <= hi; ++i) n += h[i];
+            add(lo == 2 * lo - 1 ? std::to_string(lo) : fmt::format("{}-{}", lo, 2 * lo - 1), n);
+        }
+    }
     return out.empty() ? "(none)" : out;
 }
 

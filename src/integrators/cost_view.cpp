@@ -1,5 +1,7 @@
 #include "integrators/cost_view.h"
 
+#include <algorithm>
+
 #include "film/filter.h"
 #include "film/heat_map.h"
 #include "integrators/direct_light.h"
@@ -106,7 +108,7 @@ void CostIntegrator::complete_image(Image& image) const {
     HeatMapOptions o;
     o.scale_max = scale_max_;
     o.color_bar = color_bar_;
-    o.label = std::string(k_counters[counter_]) + (path_ ? " per path " : " per ray ") + accel_name_;
+    o.label = std::string(k_counters[counter_]) + (path_ ? "/path " : "/ray ") + accel_name_;
     apply_heat_map(image, o);
 }
 
@@ -121,7 +123,16 @@ RenderResult CostIntegrator::render(const Scene& scene, const RenderOptions& opt
         return r;
     }
     accel_name_ = scene.accel()->name();
-    return PixelIntegrator::render(scene, options);
+    RenderResult r = PixelIntegrator::render(scene, options);
+    // Each counter's mean over the image (per camera sample) and largest pixel mean, for --stats.
+    for (const ImageChannel& c : r.layers) {
+        if (c.name.rfind("cost.", 0) != 0 || c.values.empty()) continue;
+        double sum = 0, top = 0;
+        for (float v : c.values) { sum += double(v); top = std::max(top, double(v)); }
+        r.extra_stats.emplace_back("mean_" + c.name.substr(5), sum / double(c.values.size()));
+        r.extra_stats.emplace_back("max_" + c.name.substr(5), top);
+    }
+    return r;
 }
 
 }  // namespace neumann
