@@ -359,14 +359,17 @@ int run_render(const RenderArgs& args) {
         write_options.data_x = crop.x0;
         write_options.data_y = crop.y0;
     }
+    auto integrator = entry->make(*params);
+    // A false-colour image (the cost view's heat map) goes to a PNG as it is, partial images too.
+    const bool as_is = integrator->false_color_image();
     RenderObservers observers;
     const CropWindow rendered = render_window(crop, full_w, full_h);
-    if (!observers.setup(args, {output, ext, s.exposure, s.tonemap, write_options}, rendered.width(), rendered.height(), io_error)) {
+    if (!observers.setup(args, {output, ext, as_is ? 0.0f : s.exposure, as_is ? ToneCurve::None : s.tonemap, write_options},
+                         rendered.width(), rendered.height(), io_error)) {
         print_error(io_error);
         return 2;
     }
     opt.pass_finished = observers.hook();
-    auto integrator = entry->make(*params);
     ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
     opt.progress = [&](const RenderProgress& p) { bar.update(p); };
@@ -389,7 +392,7 @@ int run_render(const RenderArgs& args) {
     if (result.cancelled && !args.quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
-    const Image out_image = ext == ".png" && !integrator->false_color_image() ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
+    const Image out_image = ext == ".png" && !as_is ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
     if (!result.layers.empty()) write_options.channels = &result.layers;
     if (!write_image(output, out_image, io_error, write_options)) { print_error(io_error); return 1; }
 

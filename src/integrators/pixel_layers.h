@@ -11,7 +11,6 @@ class Film;
 
 /// Offsets into the film's extra channels (-1: not asked for).
 struct LayerLayout {
-    static constexpr int max_count = 11;
     int alpha = -1, albedo = -1, normal = -1, depth = -1, squares = -1;
     int count = 0;
     bool first_hit = false;  // alpha, albedo, normal or depth: needs a look at the camera ray's first hit
