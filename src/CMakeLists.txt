@@ -2,7 +2,7 @@
 #   neu_core (core, math, geometry) <- neu_accel, neu_materials, neu_samplers, neu_io, neu_lights,
 #   neu_range_search
 #   neu_scene (scene, camera: what is rendered) <- accel, materials, lights
-#   neu_scene_file (the JSON and pbrt-v4 scene formats: scene + render settings) <- neu_scene, io, samplers, film
+#   neu_scene_file (the JSON, pbrt-v4 and Mitsuba 3 scene formats: scene + render settings) <- neu_scene, io, samplers, film
 #   neu_integrators <- neu_scene_file, neu_range_search; the neumann app <- neu_integrators
 function(neu_layer name)
   cmake_parse_arguments(L "" "" "DIRS;DEPS;PRIVATE_DEPS" ${ARGN})
@@ -47,7 +47,8 @@ neu_layer(neu_lights DIRS lights DEPS neu_core)
 neu_layer(neu_range_search DIRS range_search DEPS neu_core)
 neu_layer(neu_film DIRS film DEPS neu_core neu_io)
 neu_layer(neu_scene DIRS scene DEPS neu_accel neu_materials neu_lights)
-neu_layer(neu_scene_file DIRS scene_file scene_file/pbrt DEPS neu_scene neu_io neu_samplers neu_film)
+neu_layer(neu_scene_file DIRS scene_file scene_file/pbrt scene_file/mitsuba DEPS neu_scene neu_io neu_samplers neu_film
+          PRIVATE_DEPS pugixml::pugixml)
 neu_layer(neu_integrators DIRS integrators integrators/photon integrators/vcm integrators/many_lights integrators/mlt DEPS neu_scene_file neu_range_search)
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.

@@ -26,7 +26,8 @@ struct LoadedScene {
     explicit operator bool() const { return scene != nullptr; }
 };
 
-/// Loads a scene file, JSON or (by the extension .pbrt) pbrt-v4 (scene_file/pbrt/pbrt_scene.h);
+/// Loads a scene file, JSON, pbrt-v4 (by the extension .pbrt; scene_file/pbrt/pbrt_scene.h) or
+/// Mitsuba 3 (.xml; scene_file/mitsuba/mitsuba_scene.h);
 /// relative paths resolve against its folder. No scene when diag has errors.
 LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options = {});
 

@@ -51,6 +51,12 @@ struct ShapeRecord {
     SourceLoc loc;
 };
 
+/// Puts a shape into the scene with its transform, emission and orientation rules: triangles wound
+/// towards the mesh's shading normals where it has them, else flipped by reverse_orientation and
+/// by transforms that swap handedness; a sphere stays analytic under a similarity transform.
+/// Shared with the Mitsuba importer (scene_file/mitsuba/).
+void place_shape(Scene& scene, const ShapeRecord& s, const Transform& to_world, const AreaLightDesc* light, Diagnostics& diag);
+
 /// "a", "b" (or none), for messages.
 std::string list_of(const std::vector<std::string>& names);
 

@@ -52,6 +52,10 @@ bool Importer::over_triangle_limit(const SourceLoc& at) {
 }
 
 void Importer::place_shape(const ShapeRecord& s, const Transform& xf, const AreaLightDesc* light) {
+    pbrt::place_shape(scene_, s, xf, light, diag_);
+}
+
+void place_shape(Scene& scene, const ShapeRecord& s, const Transform& xf, const AreaLightDesc* light, Diagnostics& diag) {
     const bool flip = s.reverse_orientation != xf.swaps_handedness();
     if (s.is_sphere) {
         const Vec3f sx = xf.vector({1, 0, 0}), sy = xf.vector({0, 1, 0}), sz = xf.vector({0, 0, 1});
@@ -64,14 +68,14 @@ void Importer::place_shape(const ShapeRecord& s, const Transform& xf, const Area
             if (light) {
                 Spectrum L = light->L;
                 if (light->power > 0) L = L * (light->power / ((light->two_sided ? 2 : 1) * 4 * pi * sqr(sp.radius) * pi));
-                scene_.lights.push_back(SphereLight{sp.center, sp.radius, L, uint32_t(scene_.spheres.size()), light->two_sided});
-                sp.light = int32_t(scene_.lights.size() - 1);
+                scene.lights.push_back(SphereLight{sp.center, sp.radius, L, uint32_t(scene.spheres.size()), light->two_sided});
+                sp.light = int32_t(scene.lights.size() - 1);
             }
-            scene_.spheres.push_back(sp);
+            scene.spheres.push_back(sp);
             return;
         }
         // A sphere under a shear or non-uniform scale (or emitting inwards) becomes triangles.
-        diag_.warning(s.loc, uniform ? "an emitting sphere with ReverseOrientation is tessellated into triangles"
+        diag.warning(s.loc, uniform ? "an emitting sphere with ReverseOrientation is tessellated into triangles"
                                      : "a sphere under a non-uniform scale or shear is tessellated into triangles");
         ShapeRecord mesh = s;
         mesh.is_sphere = false;
@@ -80,43 +84,43 @@ void Importer::place_shape(const ShapeRecord& s, const Transform& xf, const Area
         for (const Vec3f& p : mesh.mesh.positions) mesh.mesh.normals.push_back(p / r);  // smooth shading
         if (s.reverse_orientation)
             for (Vec3f& n : mesh.mesh.normals) n = -n;  // pbrt's normal then points inwards
-        place_shape(mesh, xf, light);
+        place_shape(scene, mesh, xf, light, diag);
         return;
     }
     const TriangleMesh& m = s.mesh;
-    const uint32_t base = uint32_t(scene_.positions.size());
+    const uint32_t base = uint32_t(scene.positions.size());
     const bool has_normals = m.normals.size() == m.positions.size();
     for (size_t i = 0; i < m.positions.size(); ++i) {
-        scene_.positions.push_back(xf.point(m.positions[i]));
+        scene.positions.push_back(xf.point(m.positions[i]));
         Vec3f n(0.0f);
         if (has_normals) {
             n = xf.normal(m.normals[i]);
             const float l = length(n);
             n = l > 0 && std::isfinite(l) ? n / l : Vec3f(0.0f);
         }
-        scene_.normals.push_back(n);
-        scene_.uvs.push_back(i < m.uvs.size() ? m.uvs[i] : Vec2f(0, 0));
+        scene.normals.push_back(n);
+        scene.uvs.push_back(i < m.uvs.size() ? m.uvs[i] : Vec2f(0, 0));
     }
     for (size_t t = 0; t < m.triangle_count(); ++t) {
         uint32_t i0 = base + m.indices[3 * t], i1 = base + m.indices[3 * t + 1], i2 = base + m.indices[3 * t + 2];
-        const Vec3f &p0 = scene_.positions[i0], &p1 = scene_.positions[i1], &p2 = scene_.positions[i2];
+        const Vec3f &p0 = scene.positions[i0], &p1 = scene.positions[i1], &p2 = scene.positions[i2];
         const Vec3f ng = cross(p1 - p0, p2 - p0);
-        const bool swap = has_normals ? dot(ng, scene_.normals[i0] + scene_.normals[i1] + scene_.normals[i2]) < 0 : flip;
+        const bool swap = has_normals ? dot(ng, scene.normals[i0] + scene.normals[i1] + scene.normals[i2]) < 0 : flip;
         if (swap) std::swap(i1, i2);
-        const uint32_t prim = uint32_t(scene_.tri_material.size());
-        scene_.indices.insert(scene_.indices.end(), {i0, i1, i2});
-        scene_.tri_material.push_back(s.material);
+        const uint32_t prim = uint32_t(scene.tri_material.size());
+        scene.indices.insert(scene.indices.end(), {i0, i1, i2});
+        scene.tri_material.push_back(s.material);
         int32_t light_index = -1;
         const float area = 0.5f * length(ng);
         if (light && area > 0) {
             // pbrt-v4 makes one light per triangle, so 'power' is what each triangle emits.
             Spectrum L = light->L;
             if (light->power > 0) L = L * (light->power / ((light->two_sided ? 2 : 1) * area * pi));
-            scene_.lights.push_back(make_triangle_light(scene_.positions[i0], scene_.positions[i1], scene_.positions[i2], L,
+            scene.lights.push_back(make_triangle_light(scene.positions[i0], scene.positions[i1], scene.positions[i2], L,
                                                         light->two_sided, prim));
-            light_index = int32_t(scene_.lights.size() - 1);
+            light_index = int32_t(scene.lights.size() - 1);
         }
-        scene_.tri_light.push_back(light_index);
+        scene.tri_light.push_back(light_index);
     }
 }
 
