@@ -31,7 +31,7 @@ neu_add_test_folder(scene neu_scene)
 neu_add_test_folder(scene_file neu_scene_file)
 neu_add_test_folder(integrators neu_integrators)
 neu_add_test_folder(app neu_integrators)
-# The pbrt-v4 importer lives in neu_scene_file; its tests render, so they link the integrators.
+# The pbrt-v4 and Mitsuba 3 importers live in neu_scene_file; their tests render, so they link the integrators.
 neu_add_test_folder(scene_import neu_integrators)
 if(TARGET test_app AND TARGET neumann)
   add_dependencies(test_app neumann)

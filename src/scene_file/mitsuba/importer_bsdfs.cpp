@@ -59,7 +59,9 @@ int Importer::load_image(const std::string& path, bool srgb, const SourceLoc& at
 TextureValue Importer::texture(const Element& e) {
     if (auto it = texture_cache_.find(e.node.internal_object()); it != texture_cache_.end()) return it->second;
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return {};
+    const std::string& type = *type_attr;
     const std::string what = "texture '" + type + "'";
     TextureValue t;
     if (type == "bitmap") {
@@ -168,7 +170,9 @@ uint32_t Importer::bsdf(const Element& e, bool two_sided) {
 
 uint32_t Importer::make_bsdf(const Element& e, bool two_sided) {
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return default_material_;
+    const std::string& type = *type_attr;
     const std::string what = "bsdf '" + type + "'";
     const std::string id = e.has("id") ? sub_.attr(e, "id").value_or("") : "";
     Material m;

@@ -33,7 +33,9 @@ pbrt::AreaLightDesc Importer::area_emitter(const Element& e) {
 
 void Importer::emitter(const Element& e) {
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     const std::string what = "emitter '" + type + "'";
     bool ok = true;
     const Transform to_world = ps.get_transform("to_world", ok);

@@ -13,7 +13,9 @@ void Importer::integrator(const Element& e) {
     if (integrator_seen_) diag_.warning(e.loc(), "a second <integrator> replaces the first");
     integrator_seen_ = true;
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     const std::string what = "integrator '" + type + "'";
     settings_.integrator_loc = e.loc();
     settings_.integrator_params.clear();
@@ -54,7 +56,9 @@ void Importer::integrator(const Element& e) {
 void Importer::sensor(const Element& e) {
     if (camera_.present) diag_.warning(e.loc(), "a second <sensor> replaces the first (neumann renders one view)");
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     const std::string what = "sensor '" + type + "'";
     if (type != "perspective" && type != "thinlens") {
         diag_.error(e.loc("type"), "sensor '" + type + "' is not supported (supported: perspective, thinlens)");
@@ -119,7 +123,9 @@ void Importer::sensor(const Element& e) {
 
 void Importer::film(const Element& e) {
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     if (type != "hdrfilm" && type != "specfilm")
         diag_.warning(e.loc("type"), "film '" + type + "' is read as an 'hdrfilm' (linear RGB radiance)");
     const std::string what = "film '" + type + "'";
@@ -154,7 +160,9 @@ void Importer::film(const Element& e) {
 
 void Importer::rfilter(const Element& e) {
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     if (type == "box") {
         settings_.filter = FilterKind::Box;
     } else if (type == "gaussian") {
@@ -176,7 +184,9 @@ void Importer::rfilter(const Element& e) {
 
 void Importer::sampler(const Element& e) {
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     // Every sampler converges to the same image; ours are independent, stratified and Sobol.
     if (type == "independent") settings_.sampler = SamplerKind::Independent;
     else if (type == "stratified" || type == "multijitter") settings_.sampler = SamplerKind::Stratified;

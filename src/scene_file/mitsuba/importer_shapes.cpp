@@ -51,7 +51,9 @@ const std::vector<std::string>& shape_types() {
 
 void Importer::shape(const Element& e) {
     PropertyList ps(e, sub_);
-    const std::string type = sub_.attr(e, "type").value_or("");
+    const auto type_attr = sub_.attr(e, "type");
+    if (!type_attr) return;
+    const std::string& type = *type_attr;
     const std::string what = "shape '" + type + "'";
     pbrt::ShapeRecord s;
     s.loc = e.loc();
@@ -142,9 +144,10 @@ void Importer::shape(const Element& e) {
             else s.material = bsdf(*target);
             have_bsdf = true;
         } else if (target->tag() == "emitter") {
-            const std::string etype = sub_.attr(*target, "type").value_or("");
-            if (etype != "area") {
-                diag_.error(target->loc("type"), "a shape's <emitter> must be of type 'area', not '" + etype + "'");
+            const auto etype = sub_.attr(*target, "type");
+            if (!etype) continue;
+            if (*etype != "area") {
+                diag_.error(target->loc("type"), "a shape's <emitter> must be of type 'area', not '" + *etype + "'");
                 continue;
             }
             light = area_emitter(*target);
