@@ -209,3 +209,42 @@ TEST(MitsubaImport, EnvironmentMapsKeepMitsubasLayout) {
     EXPECT_GT(env.Le_infinite({0, 0, 1}).b, 0.9f);
     std::filesystem::remove_all(dir);
 }
+
+// A bitmap texture is the diffuse albedo's image, its to_uv scale and offset carried over with v
+// turned up; a bsdf with an id is made where it is named, once, and only warned about as it is used.
+TEST(MitsubaImport, TexturesAndIdsAreSharedAndMapped) {
+    const std::string dir = testing::TempDir() + "mitsuba_tex_" + std::to_string(::getpid());
+    std::filesystem::create_directories(dir);
+    std::string error;
+    ASSERT_TRUE(write_image(dir + "/wood.pfm", Image(2, 2), error)) << error;
+    Diagnostics diag;
+    LoadedScene s = load_mitsuba_scene_from_string(
+        scene("<texture type=\"bitmap\" id=\"wood\"><string name=\"filename\" value=\"wood.pfm\"/>"
+              "<transform name=\"to_uv\"><scale x=\"2\" y=\"4\"/><translate x=\"0.25\" y=\"0.5\"/></transform></texture>\n"
+              "<bsdf type=\"diffuse\" id=\"inner\"><ref name=\"reflectance\" id=\"wood\"/></bsdf>\n"
+              "<bsdf type=\"twosided\" id=\"floor\"><ref id=\"inner\"/></bsdf>\n"
+              "<shape type=\"rectangle\"><ref id=\"floor\"/></shape>\n<shape type=\"disk\"><ref id=\"floor\"/></shape>\n"
+              "<shape type=\"cube\"><bsdf type=\"twosided\"><bsdf type=\"diffuse\">"
+              "<spectrum name=\"reflectance\" value=\"400:0.5, 700:0.5\"/></bsdf></bsdf></shape>\n"),
+        "test.xml", dir, diag);
+    ASSERT_TRUE(s) << diag.to_string();
+    EXPECT_EQ(diag.to_string(), "test.xml:8:99: warning: <spectrum> 'reflectance' is converted to linear sRGB (under a 6504 K white); "
+                                "neumann renders RGB\n"
+                                "test.xml: warning: the scene has no <sensor>; a perspective camera at the origin looks along +z\n");
+    const Scene& sc = *s.scene;
+    ASSERT_EQ(sc.textures.size(), 1u);
+    ASSERT_EQ(sc.triangle_count(), 2u + 256u + 12u);
+    const uint32_t floor = sc.tri_material[0];
+    EXPECT_EQ(sc.tri_material[2], floor);  // the disk names the same material
+    EXPECT_EQ(sc.materials[floor].name, "floor");
+    const TextureRef& t = sc.materials[floor].albedo_texture;
+    EXPECT_EQ(t.index, 0);
+    EXPECT_FLOAT_EQ(t.scale.x, 2);
+    EXPECT_FLOAT_EQ(t.scale.y, 4);
+    EXPECT_FLOAT_EQ(t.offset.x, 0.25f);
+    EXPECT_FLOAT_EQ(t.offset.y, 1 - 4 - 0.5f);
+    const auto& grey = std::get<Lambert>(sc.materials[sc.tri_material.back()].bsdf);
+    EXPECT_NEAR(grey.albedo.r, 0.5f, 0.02f);
+    EXPECT_NEAR(grey.albedo.b, 0.5f, 0.02f);
+    std::filesystem::remove_all(dir);
+}

@@ -39,23 +39,35 @@ const XmlDocument* Importer::load(const std::string& path, const SourceLoc* incl
 void Importer::parse_file(const std::string& path) {
     main_folder_ = fs::path(path).parent_path().string();
     if (const XmlDocument* doc = load(path, nullptr)) {
-        open_files_.push_back(fs::weakly_canonical(path).string());
+        std::error_code ec;
+        open_files_.push_back(fs::weakly_canonical(path, ec).string());
         collect(*doc, true);
         open_files_.pop_back();
     }
-    for (const Element& e : queue_) {
-        if (diag_.error_count() >= Diagnostics::max_errors || over_limit_) return;
-        top_level(e);
-    }
+    run_queue();
 }
 
 void Importer::parse_text(std::string_view text, const std::string& name, const std::string& base_dir) {
     main_folder_ = base_dir;
     docs_.push_back(std::make_unique<XmlDocument>(text, name, diag_));
     if (docs_.back()->ok()) collect(*docs_.back(), true);
+    run_queue();
+}
+
+void Importer::run_queue() {
     for (const Element& e : queue_) {
         if (diag_.error_count() >= Diagnostics::max_errors || over_limit_) return;
         top_level(e);
+    }
+    // Bsdfs and textures with an id are made where a <ref> names them; those no <ref> names are
+    // made now, so that their mistakes are reported too.
+    for (const Element& e : queue_) {
+        if (diag_.error_count() >= Diagnostics::max_errors || over_limit_) return;
+        const std::string tag = e.tag();
+        if ((tag != "bsdf" && tag != "texture") || !e.has("id")) continue;
+        if (referenced_.count(e.node.internal_object())) continue;
+        if (tag == "bsdf") bsdf(e);
+        else texture(e);
     }
 }
 
@@ -152,7 +164,10 @@ std::optional<Element> Importer::deref(const Element& ref, std::initializer_list
         return std::nullopt;
     }
     for (const char* t : tags)
-        if (it->second.tag() == t) return it->second;
+        if (it->second.tag() == t) {
+            referenced_.insert(it->second.node.internal_object());
+            return it->second;
+        }
     diag_.error(ref.loc("id"), "id '" + *id + "' names a <" + it->second.tag() + "> (at " + it->second.loc().to_string() + "), not " + expected);
     return std::nullopt;
 }
@@ -162,9 +177,12 @@ void Importer::top_level(const Element& e) {
     if (tag == "integrator") integrator(e);
     else if (tag == "sensor") sensor(e);
     else if (tag == "shape") shape(e);
-    else if (tag == "emitter") emitter(e);
-    else if (tag == "bsdf") { if (e.has("id")) bsdf(e); else diag_.warning(e.loc(), "a top-level <bsdf> without an id cannot be used; it is ignored"); }
-    else if (tag == "texture") { if (e.has("id")) texture(e); else diag_.warning(e.loc(), "a top-level <texture> without an id cannot be used; it is ignored"); }
+    else if (tag == "emitter") {
+        // An area emitter with an id waits for the shape whose <ref> names it.
+        if (!(e.has("id") && std::string(e.node.attribute("type").value()) == "area")) emitter(e);
+    } else if (tag == "bsdf" || tag == "texture") {
+        if (!e.has("id")) diag_.warning(e.loc(), "a top-level <" + tag + "> without an id cannot be used; it is ignored");
+    }
     else if (tag == "medium" || tag == "phase" || tag == "volume")
         diag_.warning(e.loc(), "<" + tag + "> is not supported (neumann renders no participating media); it is ignored");
     else {

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,8 @@ class Importer {
     std::optional<Element> deref(const Element& ref, std::initializer_list<const char*> tags);
     std::string resolve(const Element& at, const std::string& file) const;
     void top_level(const Element& e);
+    /// Pass 2: the queued elements in order, then the bsdfs and textures no <ref> named.
+    void run_queue();
 
     // importer_sensors.cpp
     void integrator(const Element& e);
@@ -95,6 +98,7 @@ class Importer {
     std::vector<std::string> open_files_;  // the include chain, for loops
     std::vector<Element> queue_;           // top-level elements in file order
     std::map<std::string, Element> ids_;
+    std::set<const void*> referenced_;  // elements some <ref> named
     std::map<const void*, uint32_t> bsdf_cache_;
     std::map<const void*, TextureValue> texture_cache_;
     std::map<std::string, int> image_cache_;

@@ -76,8 +76,9 @@ TextureValue Importer::texture(const Element& e) {
         const Transform uv = ps.get_transform("to_uv", ok);
         const Mat4& m = uv.matrix();
         if (m.m[0][1] != 0 || m.m[1][0] != 0) diag_.warning(ps.loc_of("to_uv"), "a rotating or shearing 'to_uv' is not supported; only its scale and offset are used");
+        // Mitsuba's v runs down the image, ours up: v' = s v + o there is v' = s v + (1 - s - o) here.
         t.image.scale = {m.m[0][0], m.m[1][1]};
-        t.image.offset = {m.m[0][3], m.m[1][3]};
+        t.image.offset = {m.m[0][3], 1 - m.m[1][1] - m.m[1][3]};
         const std::string wrap = ps.get_string("wrap_mode", "repeat");
         if (wrap != "repeat") diag_.warning(ps.loc_of("wrap_mode"), "bitmap wrap_mode \"" + wrap + "\" is not supported; using repeat");
         ps.find("filter_type");  // bilinear here; nearest converges to a blockier but equal-mean image

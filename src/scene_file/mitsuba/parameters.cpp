@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "scene_file/pbrt/spectra.h"
+
 namespace neumann::mitsuba {
 
 namespace {
@@ -237,8 +239,21 @@ std::optional<Spectrum> PropertyList::get_color(const std::string& name) {
     if (!v) return std::nullopt;
     const SourceLoc at = p->el.loc("value");
     if (p->tag == "spectrum" && v->find(':') != std::string::npos) {
-        sub.diag().error(at, "sampled spectra (wavelength:value pairs) are not supported; give an <rgb> value");
-        return std::nullopt;
+        // wavelength:value pairs, in nm, increasing
+        pbrt::SampledSpectrum spd;
+        std::string pairs = *v;
+        for (char& ch : pairs)
+            if (ch == ':') ch = ' ';
+        auto n = parse_numbers(pairs, at, sub.diag());
+        if (!n) return std::nullopt;
+        if (n->size() < 2 || n->size() % 2 != 0) { sub.diag().error(at, "<spectrum> '" + name + "' needs wavelength:value pairs"); return std::nullopt; }
+        for (size_t i = 0; i < n->size(); i += 2) {
+            if (i > 0 && (*n)[i] <= (*n)[i - 2]) { sub.diag().error(at, "<spectrum> '" + name + "': wavelengths must increase"); return std::nullopt; }
+            spd.lambda.push_back((*n)[i]);
+            spd.value.push_back((*n)[i + 1]);
+        }
+        sub.diag().warning(at, "<spectrum> '" + name + "' is converted to linear sRGB (under a 6504 K white); neumann renders RGB");
+        return pbrt::reflectance_rgb(spd);
     }
     auto n = parse_numbers(*v, at, sub.diag());
     if (!n) return std::nullopt;
