@@ -147,10 +147,10 @@ TEST(MitsubaErrors, UnsupportedShapesAndIntegrators) {
               "s.xml:4:19: error: integrator 'aov' is not supported (supported: path, volpath, volpathmis, bdpt, ptracer, direct)\n");
 }
 
-TEST(MitsubaErrors, ThinLensNeedsItsFocus) {
-    EXPECT_EQ(errors_of("<scene version=\"3\">\n<sensor type=\"thinlens\">\n  <float name=\"aperture_radius\" value=\"0.1\"/>\n</sensor>\n"
+TEST(MitsubaErrors, ThinLensNeedsItsAperture) {
+    EXPECT_EQ(errors_of("<scene version=\"3\">\n<sensor type=\"thinlens\">\n  <float name=\"focus_distance\" value=\"4\"/>\n</sensor>\n"
                         "<emitter type=\"constant\"/>\n</scene>\n"),
-              "s.xml:2:1: error: sensor 'thinlens' needs <float name=\"focus_distance\">\n");
+              "s.xml:2:1: error: sensor 'thinlens' needs <float name=\"aperture_radius\">\n");
 }
 
 TEST(MitsubaErrors, BadValues) {

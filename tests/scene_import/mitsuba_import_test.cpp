@@ -163,6 +163,11 @@ TEST(MitsubaImport, SettingsMapAsDocumented) {
         "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><string name=\"fov_axis\" value=\"y\"/>"
         "<film type=\"hdrfilm\"><integer name=\"width\" value=\"40\"/><integer name=\"height\" value=\"20\"/></film></sensor>\n"));
     EXPECT_NEAR(y.scene->camera.desc().fov_deg, 30, 1e-4);
+    // Without a fov, Mitsuba's 50 mm lens: 2 atan(43.27 / 100) across the 36 x 24 mm diagonal.
+    LoadedScene lens = mitsuba_from_string(scene(
+        "<sensor type=\"perspective\"><film type=\"hdrfilm\"><integer name=\"width\" value=\"36\"/>"
+        "<integer name=\"height\" value=\"24\"/></film></sensor>\n"));
+    EXPECT_NEAR(lens.scene->camera.desc().fov_deg, 2 * std::atan(12.0 / 50.0) * 180 / pi, 1e-3);
 }
 
 TEST(MitsubaImport, BsdfsMapToOurs) {

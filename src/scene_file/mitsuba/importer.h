@@ -81,8 +81,8 @@ class Importer {
     struct CameraState {
         bool present = false;
         Transform to_world;
-        float fov = 39.3077f;  // Mitsuba's default, along fov_axis
-        std::string fov_axis = "x";
+        float fov = 46.79f;  // Mitsuba's default focal_length 50mm, along the diagonal
+        std::string fov_axis = "diagonal";
         float aperture_radius = 0, focus_distance = 1;
         int width = 768, height = 576;
         SourceLoc loc;

@@ -52,7 +52,8 @@ void Importer::emitter(const Element& e) {
         const Spectrum I = color_param(ps, "intensity", Spectrum(1.0f), false, nullptr);
         const float cutoff = ps.get_float("cutoff_angle", 20);
         const float beam = ps.get_float("beam_width", cutoff * 0.75f);
-        if (!(cutoff > 0 && cutoff <= 90)) { diag_.error(ps.loc_of("cutoff_angle"), what + ": 'cutoff_angle' must be in (0, 90], got " + fmt(cutoff)); return; }
+        if (!(cutoff > 0 && cutoff < 180)) { diag_.error(ps.loc_of("cutoff_angle"), what + ": 'cutoff_angle' must be in (0, 180), got " + fmt(cutoff)); return; }
+        if (!(beam >= 0 && beam <= cutoff)) { diag_.error(ps.loc_of("beam_width"), what + ": 'beam_width' must be in [0, cutoff_angle], got " + fmt(beam)); return; }
         if (beam < cutoff)
             diag_.warning(e.loc(), what + ": the falloff between 'beam_width' and 'cutoff_angle' is a smoothstep in cos(angle) here, "
                                           "linear in the angle in Mitsuba");

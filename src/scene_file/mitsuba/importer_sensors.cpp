@@ -71,8 +71,9 @@ void Importer::sensor(const Element& e) {
     camera_.to_world = ps.get_transform("to_world", ok);
     if (ps.peek("focal_length") && ps.peek("fov"))
         diag_.error(ps.loc_of("focal_length"), "give 'fov' or 'focal_length', not both");
-    if (ps.peek("focal_length")) {
-        // A 35 mm equivalent focal length ("50mm"): Mitsuba measures it along the 36 x 24 mm diagonal.
+    if (!ps.peek("fov")) {
+        // A 35 mm equivalent focal length ("50mm", Mitsuba's default when there is no fov), along
+        // the 36 x 24 mm diagonal.
         const std::string f = ps.get_string("focal_length", "50mm");
         char* end = nullptr;
         const double mm = std::strtod(f.c_str(), &end);
@@ -97,9 +98,9 @@ void Importer::sensor(const Element& e) {
     }
     if (type == "thinlens") {
         if (!ps.peek("aperture_radius")) diag_.error(e.loc(), "sensor 'thinlens' needs <float name=\"aperture_radius\">");
-        if (!ps.peek("focus_distance")) diag_.error(e.loc(), "sensor 'thinlens' needs <float name=\"focus_distance\">");
         camera_.aperture_radius = ps.get_float("aperture_radius", 0);
-        camera_.focus_distance = ps.get_float("focus_distance", 1);
+        // Mitsuba focuses at far_clip (10^4) unless told otherwise.
+        camera_.focus_distance = ps.get_float("focus_distance", ps.peek("far_clip") ? ps.get_float("far_clip", 1e4f) : 1e4f);
         if (camera_.aperture_radius < 0) diag_.error(ps.loc_of("aperture_radius"), "'aperture_radius' must not be negative");
         if (!(camera_.focus_distance > 0)) diag_.error(ps.loc_of("focus_distance"), "'focus_distance' must be positive");
     }
