@@ -172,6 +172,8 @@ TEST(MitsubaWarnings, WhatIsRenderedDifferentlyIsNamed) {
               "s.xml:5:14: warning: shape 'cylinder' is not supported; it is skipped\n"
               "s.xml:4:1: warning: bsdf 'roughconductor': the Beckmann distribution (Mitsuba's default) is rendered as GGX of the same alpha\n"
               "s.xml:4:1: warning: bsdf 'roughconductor' is not inside a 'twosided': Mitsuba renders its back side black, neumann scatters on both sides\n");
+    EXPECT_EQ(warnings_of(scene("<emitter type=\"area\" id=\"lamp\"/>\n")),
+              "s.xml:4:1: warning: this area emitter is named by no shape's <ref>; it emits nothing\n");
     EXPECT_EQ(warnings_of(scene("<integrator type=\"path\"><integer name=\"max_depth\" value=\"0\"/></integrator>\n")),
               "s.xml:4:58: warning: 'max_depth' 0 renders black in Mitsuba; neumann's smallest depth shows the emitters the camera sees "
               "(Mitsuba's max_depth 1)\n");

@@ -64,10 +64,11 @@ void Importer::run_queue() {
     for (const Element& e : queue_) {
         if (diag_.error_count() >= Diagnostics::max_errors || over_limit_) return;
         const std::string tag = e.tag();
-        if ((tag != "bsdf" && tag != "texture") || !e.has("id")) continue;
-        if (referenced_.count(e.node.internal_object())) continue;
+        if (!e.has("id") || referenced_.count(e.node.internal_object())) continue;
         if (tag == "bsdf") bsdf(e);
-        else texture(e);
+        else if (tag == "texture") texture(e);
+        else if (tag == "emitter" && std::string(e.node.attribute("type").value()) == "area")
+            diag_.warning(e.loc(), "this area emitter is named by no shape's <ref>; it emits nothing");
     }
 }
 

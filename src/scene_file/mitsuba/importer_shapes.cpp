@@ -30,12 +30,12 @@ TriangleMesh disk_mesh(int segments) {
     TriangleMesh m;
     m.positions.push_back({0, 0, 0});
     m.normals.push_back({0, 0, 1});
-    m.uvs.push_back({0, 1});
+    m.uvs.push_back({0, 0.5f});
     for (int i = 0; i < segments; ++i) {
         const float phi = two_pi * float(i) / float(segments);
         m.positions.push_back({std::cos(phi), std::sin(phi), 0});
         m.normals.push_back({0, 0, 1});
-        m.uvs.push_back({float(i) / float(segments), 0});  // Mitsuba's (radius, angle), v flipped
+        m.uvs.push_back({1, 1 - float(i) / float(segments)});  // Mitsuba's (radius, angle / 2 pi), v flipped
     }
     for (int i = 0; i < segments; ++i) m.indices.insert(m.indices.end(), {0u, uint32_t(1 + i), uint32_t(1 + (i + 1) % segments)});
     return m;
