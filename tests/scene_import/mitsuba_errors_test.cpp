@@ -36,7 +36,7 @@ std::string warnings_of(const std::string& text) {
 /// starts on line 4.
 std::string scene(const std::string& rest) {
     return "<scene version=\"3.0.0\">\n"
-           "<sensor type=\"perspective\"/>\n"
+           "<sensor type=\"perspective\"><transform name=\"to_world\"><translate z=\"-10\"/></transform></sensor>\n"
            "<emitter type=\"constant\"/>\n" +
            rest + "</scene>\n";
 }
@@ -164,14 +164,22 @@ TEST(MitsubaErrors, BadValues) {
 
 TEST(MitsubaWarnings, WhatIsRenderedDifferentlyIsNamed) {
     EXPECT_EQ(warnings_of(scene("<shape type=\"sphere\"><bsdf type=\"diffuse\"/></shape>\n")),
-              "s.xml:4:22: warning: bsdf 'diffuse' is not inside a 'twosided': Mitsuba renders its back side black, neumann scatters on both sides\n");
+              "s.xml:4:22: warning: bsdf 'diffuse' is not inside a 'twosided': Mitsuba renders the back side black, neumann scatters on both sides\n");
     EXPECT_EQ(warnings_of(scene("<shape type=\"sphere\"><float name=\"radiuss\" value=\"2\"/></shape>\n")),
               "s.xml:4:22: warning: shape 'sphere' does not support property 'radiuss'; it is ignored\n");
     EXPECT_EQ(warnings_of(scene("<bsdf type=\"roughconductor\" id=\"m\"><string name=\"material\" value=\"Au\"/></bsdf>\n"
                                 "<shape type=\"cylinder\"/>\n")),
               "s.xml:5:14: warning: shape 'cylinder' is not supported; it is skipped\n"
               "s.xml:4:1: warning: bsdf 'roughconductor': the Beckmann distribution (Mitsuba's default) is rendered as GGX of the same alpha\n"
-              "s.xml:4:1: warning: bsdf 'roughconductor' is not inside a 'twosided': Mitsuba renders its back side black, neumann scatters on both sides\n");
+              "s.xml:4:1: warning: bsdf 'roughconductor' is not inside a 'twosided': Mitsuba renders the back side black, neumann scatters on both sides\n");
+    EXPECT_EQ(warnings_of(scene("<bsdf type=\"diffuse\" id=\"a\"/>\n<bsdf type=\"plastic\" id=\"b\"/>\n<shape type=\"sphere\"><ref id=\"b\"/></shape>\n")),
+              "s.xml:5:1: warning: bsdf 'plastic' is not inside a 'twosided' (nor are the bsdfs at 4:1): Mitsuba renders the back side black, "
+              "neumann scatters on both sides\n");
+    EXPECT_EQ(warnings_of("<scene version=\"3.0.0\"><sensor type=\"perspective\">\n  <float name=\"far_clip\" value=\"5\"/>\n"
+                          "  <transform name=\"to_world\"><translate z=\"-10\"/></transform></sensor>\n"
+                          "<shape type=\"sphere\"><bsdf type=\"dielectric\"/><emitter type=\"area\"/></shape></scene>\n"),
+              "s.xml:2:33: warning: the scene reaches 11.0905 from the camera, beyond 'far_clip' 5: Mitsuba clips what lies farther, "
+              "neumann does not clip\n");
     EXPECT_EQ(warnings_of(scene("<emitter type=\"area\" id=\"lamp\"/>\n")),
               "s.xml:4:1: warning: this area emitter is named by no shape's <ref>; it emits nothing\n");
     EXPECT_EQ(warnings_of(scene("<integrator type=\"path\"><integer name=\"max_depth\" value=\"0\"/></integrator>\n")),

@@ -3,6 +3,7 @@
 // makes the objects, so a <ref> may name an element defined later in the file, as in Mitsuba.
 #include "scene_file/mitsuba/importer.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "core/read_file.h"
@@ -197,6 +198,41 @@ void Importer::top_level(const Element& e) {
 
 void Importer::finish(const SourceLoc& end) {
     make_camera();
+    if (!one_sided_.empty()) {
+        std::string others;
+        for (size_t i = 1; i < one_sided_.size(); ++i) {
+            const SourceLoc& l = one_sided_[i].loc;
+            others += std::string(i == 1 ? "" : ", ") + (l.file == one_sided_[0].loc.file ? std::to_string(l.line) + ":" + std::to_string(l.column) : l.to_string());
+        }
+        diag_.warning(one_sided_[0].loc, one_sided_[0].what + " is not inside a 'twosided'" +
+                                             (others.empty() ? "" : " (nor are the bsdfs at " + others + ")") +
+                                             ": Mitsuba renders the back side black, neumann scatters on both sides");
+    }
+    // Mitsuba's camera sees nothing nearer than near_clip or farther than far_clip; ours has no
+    // clipping planes, which matters only where the scene reaches past them.
+    if (camera_.present && !diag_.has_errors()) {
+        Bounds3f b;
+        for (const Vec3f& p : scene_.positions) b.extend(p);
+        for (const Sphere& s : scene_.spheres) {
+            b.extend(s.center - Vec3f(s.radius));
+            b.extend(s.center + Vec3f(s.radius));
+        }
+        if (!scene_.positions.empty() || !scene_.spheres.empty()) {
+            const Vec3f eye = camera_.to_world.point({0, 0, 0});
+            float farthest = 0;
+            for (int c = 0; c < 8; ++c) {
+                const Vec3f corner{c & 1 ? b.hi.x : b.lo.x, c & 2 ? b.hi.y : b.lo.y, c & 4 ? b.hi.z : b.lo.z};
+                farthest = std::max(farthest, length(corner - eye));
+            }
+            const Vec3f nearest_point{std::clamp(eye.x, b.lo.x, b.hi.x), std::clamp(eye.y, b.lo.y, b.hi.y), std::clamp(eye.z, b.lo.z, b.hi.z)};
+            if (farthest > camera_.far_clip)
+                diag_.warning(camera_.far_loc, "the scene reaches " + fmt(farthest) + " from the camera, beyond 'far_clip' " +
+                                                   fmt(camera_.far_clip) + ": Mitsuba clips what lies farther, neumann does not clip");
+            if (length(nearest_point - eye) < camera_.near_clip)
+                diag_.warning(camera_.near_loc, "the scene comes nearer to the camera than 'near_clip' " + fmt(camera_.near_clip) +
+                                                    ": Mitsuba clips what lies nearer, neumann does not clip");
+        }
+    }
     if (!camera_.present && !diag_.has_errors())
         diag_.warning(end, "the scene has no <sensor>; a perspective camera at the origin looks along +z");
     if (scene_.lights.empty() && !diag_.has_errors())

@@ -85,7 +85,12 @@ class Importer {
         std::string fov_axis = "diagonal";
         float aperture_radius = 0, focus_distance = 1;
         int width = 768, height = 576;
+        float near_clip = 1e-2f, far_clip = 1e4f;  // Mitsuba's defaults
+        SourceLoc loc, near_loc, far_loc;
+    };
+    struct OneSided {
         SourceLoc loc;
+        std::string what;
     };
 
     Scene& scene_;
@@ -104,6 +109,7 @@ class Importer {
     std::map<std::string, int> image_cache_;
     std::string main_folder_;
     CameraState camera_;
+    std::vector<OneSided> one_sided_;  // bsdfs outside a twosided, warned about together
     bool integrator_seen_ = false;
     uint32_t default_material_ = 0;
 };

@@ -272,8 +272,7 @@ uint32_t Importer::make_bsdf(const Element& e, bool two_sided) {
             return default_material_;
         }
     }
-    if (one_sided && !two_sided)
-        diag_.warning(e.loc(), what + " is not inside a 'twosided': Mitsuba renders its back side black, neumann scatters on both sides");
+    if (one_sided && !two_sided) one_sided_.push_back({e.loc(), what});  // one warning for all, in finish()
     ps.warn_unused(what);
     scene_.materials.push_back(std::move(m));
     return uint32_t(scene_.materials.size() - 1);

@@ -101,12 +101,16 @@ void Importer::sensor(const Element& e) {
         camera_.aperture_radius = ps.get_float("aperture_radius", 0);
         // Mitsuba focuses at far_clip (10^4) unless told otherwise.
         camera_.focus_distance = ps.get_float("focus_distance", ps.peek("far_clip") ? ps.get_float("far_clip", 1e4f) : 1e4f);
+        ps.find("far_clip");
         if (camera_.aperture_radius < 0) diag_.error(ps.loc_of("aperture_radius"), "'aperture_radius' must not be negative");
         if (!(camera_.focus_distance > 0)) diag_.error(ps.loc_of("focus_distance"), "'focus_distance' must be positive");
     }
-    // Neumann does not clip: geometry nearer than near_clip or beyond far_clip is still seen.
-    for (const char* k : {"near_clip", "far_clip"})
-        if (ps.find(k)) diag_.warning(ps.loc_of(k), std::string("'") + k + "' is not applied; neumann does not clip the view");
+    // Neumann does not clip; finish() warns where the scene reaches past the clipping planes.
+    camera_.near_clip = ps.get_float("near_clip", camera_.near_clip);
+    camera_.far_clip = ps.get_float("far_clip", camera_.far_clip);
+    camera_.near_loc = ps.loc_of("near_clip");
+    camera_.far_loc = ps.loc_of("far_clip");
+    if (type == "perspective") ps.find("focus_distance");  // read by every Mitsuba camera, used by none without a lens
     for (const char* k : {"principal_point_offset_x", "principal_point_offset_y"})
         if (ps.peek(k) && ps.get_float(k, 0) != 0) diag_.warning(ps.loc_of(k), std::string("'") + k + "' is not supported; the image is centred");
     ps.find("shutter_open");
