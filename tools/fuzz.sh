@@ -2,7 +2,7 @@
 # Fuzzes every input parser: builds the libFuzzer targets (clang, -DNEUMANN_FUZZ=ON, ASan + UBSan)
 # and runs each for SECONDS on its seed corpus, NEU_FUZZ_JOBS targets at a time (default: the
 # number of cores).
-#   tools/fuzz.sh SECONDS [TARGET ...]     targets: scene_json obj ply hdr pfm texture
+#   tools/fuzz.sh SECONDS [TARGET ...]     targets: scene_json scene_mitsuba obj ply hdr pfm texture
 # New inputs go to build-fuzz/corpus/<target>/, crashes and hangs to build-fuzz/artifacts/<target>/;
 # the script exits non-zero if any target found one. Turn each into a regression input
 # (tests/fuzz/regressions/<target>/), which ctest replays in every build.
@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 
 seconds="${1:?usage: tools/fuzz.sh SECONDS [TARGET ...]}"
 shift
-all=(scene_json obj ply hdr pfm texture)
+all=(scene_json scene_mitsuba obj ply hdr pfm texture)
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
 build_dir="${NEU_FUZZ_BUILD_DIR:-build-fuzz}"

@@ -78,10 +78,11 @@ std::string Importer::resolve(const Element& at, const std::string& file) const 
     if (p.is_absolute()) return file;
     // Mitsuba resolves against the main file's folder; a file that is only next to the file that
     // names it (an included one elsewhere) is found there too.
+    std::error_code ec;  // a path the file system cannot answer for is "not there"
     const fs::path main = main_folder_.empty() ? p : fs::path(main_folder_) / p;
-    if (fs::exists(main) || !at.doc || at.doc->folder() == main_folder_) return main.lexically_normal().string();
+    if (fs::exists(main, ec) || !at.doc || at.doc->folder() == main_folder_) return main.lexically_normal().string();
     const fs::path local = at.doc->folder().empty() ? p : fs::path(at.doc->folder()) / p;
-    return fs::exists(local) ? local.lexically_normal().string() : main.lexically_normal().string();
+    return fs::exists(local, ec) ? local.lexically_normal().string() : main.lexically_normal().string();
 }
 
 void Importer::collect(const XmlDocument& doc, bool main_file) {
