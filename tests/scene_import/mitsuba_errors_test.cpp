@@ -101,6 +101,11 @@ TEST(MitsubaErrors, RefToTheWrongKindOfElement) {
               "s.xml:5:79: error: id 'lamp' names a <emitter> (at s.xml:4:1), not <texture>\n");
 }
 
+TEST(MitsubaErrors, BsdfContainingItself) {
+    EXPECT_EQ(errors_of(scene("<bsdf type=\"twosided\" id=\"loop\"><ref id=\"loop\"/></bsdf>\n")),
+              "s.xml:4:1: error: bsdf 'twosided' nested more than 16 deep (does it contain itself through a <ref>?)\n");
+}
+
 TEST(MitsubaErrors, IdUsedTwice) {
     EXPECT_EQ(errors_of(scene("<bsdf type=\"dielectric\" id=\"glass\"/>\n<bsdf type=\"dielectric\" id=\"glass\"/>\n")),
               "s.xml:5:29: error: id 'glass' is used twice (first at s.xml:4:29)\n");

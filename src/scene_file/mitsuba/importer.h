@@ -111,6 +111,7 @@ class Importer {
     CameraState camera_;
     std::vector<OneSided> one_sided_;  // bsdfs outside a twosided, warned about together
     bool integrator_seen_ = false;
+    int bsdf_depth_ = 0;  // twosided inside twosided, against a bsdf that names itself
     uint32_t default_material_ = 0;
 };
 

@@ -186,8 +186,14 @@ uint32_t Importer::make_bsdf(const Element& e, bool two_sided) {
         if (inner.empty()) { diag_.error(e.loc(), "bsdf 'twosided' needs a nested <bsdf>"); return default_material_; }
         if (inner.size() > 1) diag_.warning(inner[1].loc(), "a 'twosided' bsdf with a different back side is not supported; the front bsdf is used on both sides");
         ps.warn_unused(what);
+        if (bsdf_depth_ >= 16) {
+            diag_.error(e.loc(), "bsdf 'twosided' nested more than 16 deep (does it contain itself through a <ref>?)");
+            return default_material_;
+        }
         // The inner bsdf is made again here (not from the cache) so that it takes the twosided's id.
+        ++bsdf_depth_;
         uint32_t index = make_bsdf(inner[0], true);
+        --bsdf_depth_;
         if (!id.empty()) scene_.materials[index].name = id;
         return index;
     }
