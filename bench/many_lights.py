@@ -4,7 +4,7 @@ and against path tracing at equal time, each against a long path-traced referenc
 library only.
 
 Usage: bench/many_lights.py [--build build] [--threads 2] [--resolution 128x85] [--paths 185000]
-         [--cuts 0.02:1000,0.01:4000,0.005:4000] [--ref-spp 2048] [--scene scenes/sponza.json]
+         [--cuts 0.02:4000,0.02:1000,0.01:4000] [--ref-spp 2048] [--scene scenes/sponza.json]
          [--seed 1] [--out DIR]
 
 vpl and lightcuts render one pass (one set of virtual lights: the VPLs of --paths light paths, the
@@ -51,7 +51,7 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--resolution", default="128x85")
     ap.add_argument("--paths", type=int, default=185000, help="light paths (Sponza: about 0.55 VPLs each)")
-    ap.add_argument("--cuts", default="0.02:1000,0.01:4000,0.005:4000", help="threshold:max_cut pairs")
+    ap.add_argument("--cuts", default="0.02:4000,0.02:1000,0.01:4000", help="threshold:max_cut pairs")
     ap.add_argument("--ref-spp", type=int, default=2048)
     ap.add_argument("--scene", default=os.path.join(ROOT, "scenes", "sponza.json"))
     ap.add_argument("--seed", type=int, default=1)

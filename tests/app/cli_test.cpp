@@ -518,7 +518,7 @@ TEST(Cli, InfoListsEveryIntegratorWithItsParameters) {
               "           direct            enum   default \"points\" one of nee, vpl, points direct light: light sampling, the light paths' origins as VPLs, or the lights as points\n"
               "           light_points      int    default 256    in [1, 1048576]  points per pass that area and environment lights are split into (direct = points)\n"
               "           threshold         float  default 0.02   in [0, 1]        largest error bound of a cluster in a cut, relative to the cut's estimate\n"
-              "           max_cut           int    default 1000   in [1, 1048576]  most clusters in a cut\n"
+              "           max_cut           int    default 4000   in [1, 1048576]  most clusters in a cut\n"
               "pssmlt   primary sample space MLT over BDPT: Markov chains of whole BDPT samples (--spp: mutations per pixel)\n" + depth +
               "           bootstrap         int    default 100000 in [1, 67108864] independent samples per target function that estimate its normalisation b and seed the chains\n"
               "           chains            int    default 1024   in [1, 1048576]  Markov chains in all (the image does not depend on the threads)\n"

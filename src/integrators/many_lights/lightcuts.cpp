@@ -33,7 +33,7 @@ ParamSpec LightcutsIntegrator::params() {
     ParamSpec spec = common_params("points", 4096);
     spec.push_back(float_param("threshold", 0.02f, 0, 1,
                                "largest error bound of a cluster in a cut, relative to the cut's estimate"));
-    spec.push_back(int_param("max_cut", 1000, 1, 1 << 20, "most clusters in a cut"));
+    spec.push_back(int_param("max_cut", 4000, 1, 1 << 20, "most clusters in a cut"));
     return spec;
 }
 
