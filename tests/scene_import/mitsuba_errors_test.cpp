@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "scene_file/mitsuba/mitsuba_scene.h"
+#include "import_messages.h"
 #include "scene_file/scene_file.h"
 
 using namespace neumann;
@@ -14,23 +15,10 @@ using namespace neumann;
 namespace {
 
 std::string errors_of(const std::string& text, const std::string& base_dir = "") {
-    Diagnostics diag;
-    SceneLoadOptions opt;
-    opt.build_accel = false;
-    auto scene = load_mitsuba_scene_from_string(text, "s.xml", base_dir, diag, opt);
-    EXPECT_EQ(scene.scene, nullptr) << "should not load:\n" << text;
-    EXPECT_TRUE(diag.has_errors());
-    return diag.to_string();
+    return test::errors_of(load_mitsuba_scene_from_string, "s.xml", text, base_dir);
 }
 
-std::string warnings_of(const std::string& text) {
-    Diagnostics diag;
-    SceneLoadOptions opt;
-    opt.build_accel = false;
-    auto scene = load_mitsuba_scene_from_string(text, "s.xml", "", diag, opt);
-    EXPECT_NE(scene.scene, nullptr) << "should load:\n" << text << "\n" << diag.to_string();
-    return diag.to_string();
-}
+std::string warnings_of(const std::string& text) { return test::warnings_of(load_mitsuba_scene_from_string, "s.xml", text); }
 
 /// A scene with a sensor and a light, so that only the message under test is reported; `rest`
 /// starts on line 4.

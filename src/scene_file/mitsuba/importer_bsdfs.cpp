@@ -42,18 +42,7 @@ const std::vector<std::string>& bsdf_types() {
 }  // namespace
 
 int Importer::load_image(const std::string& path, bool srgb, const SourceLoc& at) {
-    const std::string key = path + (srgb ? "" : "\n(linear)");
-    if (auto it = image_cache_.find(key); it != image_cache_.end()) return it->second;
-    Diagnostics local;
-    auto img = srgb ? read_image(path, local) : read_image_raw_ldr(path, local);
-    if (!img) {
-        diag_.error(at, "cannot read image '" + path + "': " + (local.entries().empty() ? "unreadable" : local.entries().front().message));
-        return -1;
-    }
-    scene_.textures.push_back(Texture{std::move(*img), path});
-    const int id = int(scene_.textures.size() - 1);
-    image_cache_[key] = id;
-    return id;
+    return pbrt::load_texture_image(scene_, image_cache_, path, srgb, at, diag_);
 }
 
 TextureValue Importer::texture(const Element& e) {

@@ -56,6 +56,10 @@ struct ShapeRecord {
 /// by transforms that swap handedness; a sphere stays analytic under a similarity transform.
 /// Shared with the Mitsuba importer (scene_file/mitsuba/).
 void place_shape(Scene& scene, const ShapeRecord& s, const Transform& to_world, const AreaLightDesc* light, Diagnostics& diag);
+/// An image texture read once per (path, colour space) and kept in scene.textures: its index, or
+/// -1 with an error at `at` (shared by the pbrt and Mitsuba importers).
+int load_texture_image(Scene& scene, std::map<std::string, int>& cache, const std::string& path, bool srgb,
+                       const SourceLoc& at, Diagnostics& diag);
 
 /// "a", "b" (or none), for messages.
 std::string list_of(const std::vector<std::string>& names);

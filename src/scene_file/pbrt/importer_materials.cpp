@@ -16,20 +16,24 @@ std::string fmt(double d) { return ParamSetFormat::number(d); }
 
 }  // namespace
 
-int Importer::load_image(const std::string& file, bool srgb, const SourceLoc& at) {
-    const std::string path = resolve(file);
+int load_texture_image(Scene& scene, std::map<std::string, int>& cache, const std::string& path, bool srgb,
+                       const SourceLoc& at, Diagnostics& diag) {
     const std::string key = path + (srgb ? "" : "\n(linear)");
-    if (auto it = image_cache_.find(key); it != image_cache_.end()) return it->second;
+    if (auto it = cache.find(key); it != cache.end()) return it->second;
     Diagnostics local;
     auto img = srgb ? read_image(path, local) : read_image_raw_ldr(path, local);
     if (!img) {
-        diag_.error(at, "cannot read image '" + path + "': " + (local.entries().empty() ? "unreadable" : local.entries().front().message));
+        diag.error(at, "cannot read image '" + path + "': " + (local.entries().empty() ? "unreadable" : local.entries().front().message));
         return -1;
     }
-    scene_.textures.push_back(Texture{std::move(*img), path});
-    const int id = int(scene_.textures.size() - 1);
-    image_cache_[key] = id;
+    scene.textures.push_back(Texture{std::move(*img), path});
+    const int id = int(scene.textures.size() - 1);
+    cache[key] = id;
     return id;
+}
+
+int Importer::load_image(const std::string& file, bool srgb, const SourceLoc& at) {
+    return load_texture_image(scene_, image_cache_, resolve(file), srgb, at, diag_);
 }
 
 Spectrum Importer::spectrum_param(ParamSet& ps, const std::string& name, Spectrum def, SpectrumUse use, TextureRef* image) {
