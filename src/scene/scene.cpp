@@ -112,8 +112,13 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
         hit.p = p;
         hit.p_error = gamma_bound(5) * abs(rel) + gamma_bound(1) * abs(p);
         hit.ng = hit.ns = n;
-        float phi = std::atan2(n.z, n.x);
-        hit.uv = Vec2f(phi < 0 ? (phi + two_pi) * inv_two_pi : phi * inv_two_pi, safe_acos(n.y) * inv_pi);
+        // Texture coordinates (longitude, latitude) only matter to textured materials.
+        if (material_flags_[s.material] & k_uses_uv) {
+            float phi = std::atan2(n.z, n.x);
+            hit.uv = Vec2f(phi < 0 ? (phi + two_pi) * inv_two_pi : phi * inv_two_pi, safe_acos(n.y) * inv_pi);
+        } else {
+            hit.uv = Vec2f(0, 0);
+        }
         hit.material = s.material;
         hit.light = s.light;
         hit.prim = uint32_t(triangle_count() + size_t(sphere_hit));

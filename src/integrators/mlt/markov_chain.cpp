@@ -247,9 +247,9 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     }
     const int64_t C = int64_t(chains.size());
 
-    auto splat_into = [&](std::vector<std::vector<int64_t>>& into, const PathSample& s, double weight, int k) {
+    // A state's splat with weight `weight`, as integers: add(index 3 p + channel, value).
+    auto splat_values = [&](const PathSample& s, double weight, auto&& add) {
         if (!(weight > 0) || !(s.f > 0)) return;
-        int64_t* acc = into[size_t(k)].data();
         const double scale = weight / double(s.f) * fixed_point;
         for (const PathContribution& c : s.contributions) {
             if (!(c.raster.x >= 0) || !(c.raster.y >= 0) || !(c.raster.x < float(W)) || !(c.raster.y < float(H))) continue;
@@ -257,11 +257,16 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
             for (int q = 0; q < 3; ++q) {
                 const double v = double(c.L[q]) * scale;
                 if (!(v > 0) || !(v < 1e17)) continue;
-                std::atomic_ref<int64_t>(acc[3 * p + size_t(q)]).fetch_add(int64_t(v + 0.5), std::memory_order_relaxed);
+                add(3 * p + size_t(q), int64_t(v + 0.5));
             }
         }
     };
-    auto splat = [&](const PathSample& s, double weight, int k) { splat_into(sums, s, weight, k); };
+    auto splat = [&](const PathSample& s, double weight, int k) {
+        int64_t* acc = sums[size_t(k)].data();
+        splat_values(s, weight, [acc](size_t i, int64_t v) {
+            std::atomic_ref<int64_t>(acc[i]).fetch_add(v, std::memory_order_relaxed);
+        });
+    };
 
     // The image as it stands, changing nothing: b from the bootstrap and the chains' large steps
     // so far, each target's sums with what its chains' current states have gathered and not yet
@@ -281,8 +286,15 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
             f2_sum[size_t(ch.target)] += ch.counts.large_f2;
             samples_b[size_t(ch.target)] += ch.counts.large_n;
         }
-        std::vector<std::vector<int64_t>> all = sums;
-        for (const Chain& ch : chains) splat_into(all, ch.current, ch.current_weight, ch.target);
+        // What the current states would add, kept apart (a few per chain) instead of in a copy of
+        // every target's sums: (target k, index i) -> integer, in the order the pixels are read.
+        struct Pending { size_t key; int64_t value; };  // key = i T + k
+        std::vector<Pending> pending;
+        for (const Chain& ch : chains)
+            splat_values(ch.current, ch.current_weight, [&](size_t i, int64_t v) {
+                pending.push_back({i * size_t(T) + size_t(ch.target), v});
+            });
+        std::sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) { return a.key < b.key; });
         b_total = var_b = 0;
         std::vector<double> scale(static_cast<size_t>(T), 0.0);
         for (int k = 0; k < T; ++k) {
@@ -296,15 +308,24 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
                 scale[size_t(k)] = mean * double(A) / double(target_mutations[size_t(k)]) / fixed_point;
         }
         Image img(window.width(), window.height());
-        for (int y = window.y0; y < window.y1; ++y)
+        auto next = pending.begin();
+        for (int y = window.y0; y < window.y1; ++y) {
+            // Pending values of rows above the window, or left of it in this row, are not read.
+            const size_t row_start = (size_t(y) * size_t(W) + size_t(window.x0)) * 3 * size_t(T);
+            while (next != pending.end() && next->key < row_start) ++next;
             for (int x = window.x0; x < window.x1; ++x) {
                 const size_t p = size_t(y) * size_t(W) + size_t(x);
                 double v[3] = {0, 0, 0};
-                for (int k = 0; k < T; ++k)
-                    if (scale[size_t(k)] > 0)
-                        for (int q = 0; q < 3; ++q) v[q] += scale[size_t(k)] * double(all[size_t(k)][3 * p + size_t(q)]);
+                for (int q = 0; q < 3; ++q)
+                    for (int k = 0; k < T; ++k) {
+                        const size_t key = (3 * p + size_t(q)) * size_t(T) + size_t(k);
+                        int64_t n = scale[size_t(k)] > 0 ? sums[size_t(k)][3 * p + size_t(q)] : 0;
+                        for (; next != pending.end() && next->key == key; ++next) n += next->value;
+                        if (scale[size_t(k)] > 0) v[q] += scale[size_t(k)] * double(n);
+                    }
                 img.at(x - window.x0, y - window.y0) = Spectrum(float(v[0]), float(v[1]), float(v[2]));
             }
+        }
         return img;
     };
 
