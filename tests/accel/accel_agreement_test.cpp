@@ -35,7 +35,9 @@ class AccelAgreement : public ::testing::TestWithParam<Subject> {
     }
     void TearDown() override {
         if (exempted_ > 0) std::printf("embree: %zu adversarial cases not held to the oracle in this test\n", exempted_);
-        if (GetParam().kind != AccelKind::Embree) EXPECT_EQ(exempted_, 0u);
+        if (GetParam().kind != AccelKind::Embree) {
+            EXPECT_EQ(exempted_, 0u);
+        }
     }
     size_t exempted_ = 0;
 };

@@ -88,7 +88,9 @@ TEST_P(CountsBySubject, TwoSeparatedBoxesRayHitsOne) {
         {AccelKind::KdTree, {1, 4, 16, 1}, {}},
     };
     for (const Expected& e : table)
-        if (e.kind == GetParam().kind) EXPECT_EQ(counts_of(*a, r), e.hit) << text(counts_of(*a, r));
+        if (e.kind == GetParam().kind) {
+            EXPECT_EQ(counts_of(*a, r), e.hit) << text(counts_of(*a, r));
+        }
 }
 
 // The counted traversal gives the plain traversal's answer on every ray. (The scalar and the AVX2
@@ -136,7 +138,9 @@ TEST(BruteForceCounts, NTrianglesPerRay) {
         EXPECT_EQ(c, (TraversalCounts{0, 0, 137, 0})) << text(c);
         const TraversalCounts s = counts_of(*a, r, true);
         EXPECT_LE(s.triangles, 137u);
-        if (!a->occluded(r)) EXPECT_EQ(s.triangles, 137u);
+        if (!a->occluded(r)) {
+            EXPECT_EQ(s.triangles, 137u);
+        }
     }
     Mesh one;
     one.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
