@@ -79,11 +79,7 @@ std::pair<double, double> halves(const std::string& before_lookat) {
         "<shape type=\"sphere\"><point name=\"center\" x=\"1\"/><float name=\"radius\" value=\"0.4\"/>\n"
         "  <bsdf type=\"twosided\"><bsdf type=\"diffuse\"/></bsdf><emitter type=\"area\"/></shape>\n"
         "</scene>\n");
-    RenderResult r = test::render(s, "path", 4, 1, 0);
-    double left = 0, right = 0;
-    for (int y = 0; y < r.image.height; ++y)
-        for (int x = 0; x < r.image.width; ++x) (x < r.image.width / 2 ? left : right) += r.image.at(x, y).average();
-    return {left, right};
+    return test::left_right_sums(test::render(s, "path", 4, 1, 0).image);
 }
 
 }  // namespace

@@ -62,11 +62,7 @@ std::pair<double, double> halves(const std::string& before_lookat) {
                                      "Film \"rgb\" \"integer xresolution\" 16 \"integer yresolution\" 8\nPixelFilter \"box\"\nWorldBegin\n"
                                      "AttributeBegin\nTranslate 1 0 0\nAreaLightSource \"diffuse\" \"rgb L\" [1 1 1]\n"
                                      "Shape \"sphere\" \"float radius\" 0.4\nAttributeEnd\n");
-    RenderResult r = test::render(s, "path", 4, 1, 0);
-    double left = 0, right = 0;
-    for (int y = 0; y < r.image.height; ++y)
-        for (int x = 0; x < r.image.width; ++x) (x < r.image.width / 2 ? left : right) += r.image.at(x, y).average();
-    return {left, right};
+    return test::left_right_sums(test::render(s, "path", 4, 1, 0).image);
 }
 
 }  // namespace

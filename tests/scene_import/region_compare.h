@@ -1,10 +1,12 @@
-// What the importer tests share: a file's text, a resolution override, and the region-by-region
-// comparison of two renders of one scene (means of a 4x4 grid of regions over several seeds).
+// What the importer tests share: a file's text, a resolution override, the brightness of an
+// image's two halves, and the region-by-region comparison of two renders of one scene (means of
+// a 4x4 grid of regions over several seeds).
 #pragma once
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "integrators/render_helpers.h"
@@ -27,6 +29,14 @@ inline void set_resolution(LoadedScene& s, int w, int h) {
 
 /// Means of the 4x4 regions of the image (average of r, g, b) over `runs` seeds, with standard
 /// errors from the spread between runs.
+/// The sums of the pixels' channel averages over the image's left and right halves.
+inline std::pair<double, double> left_right_sums(const Image& image) {
+    double left = 0, right = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) (x < image.width / 2 ? left : right) += image.at(x, y).average();
+    return {left, right};
+}
+
 inline std::vector<test::Estimate> region_means(const LoadedScene& s, int spp, int runs, uint64_t seed_base) {
     std::vector<std::vector<double>> per_run(16);
     for (int k = 0; k < runs; ++k) {

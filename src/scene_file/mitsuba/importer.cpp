@@ -241,12 +241,7 @@ void Importer::finish(const SourceLoc& end) {
 }
 
 bool Importer::over_triangle_limit(const SourceLoc& at) {
-    if (scene_.triangle_count() <= max_triangles_ && scene_.positions.size() <= max_triangles_ * 3) return false;
-    if (!over_limit_)
-        diag_.error(at, "the scene has " + std::to_string(scene_.triangle_count()) + " triangles after this shape, more than the limit of " +
-                            std::to_string(max_triangles_));
-    over_limit_ = true;
-    return true;
+    return pbrt::over_triangle_limit(scene_, max_triangles_, over_limit_, at, diag_);
 }
 
 }  // namespace neumann::mitsuba

@@ -56,6 +56,11 @@ struct ShapeRecord {
 /// by transforms that swap handedness; a sphere stays analytic under a similarity transform.
 /// Shared with the Mitsuba importer (scene_file/mitsuba/).
 void place_shape(Scene& scene, const ShapeRecord& s, const Transform& to_world, const AreaLightDesc* light, Diagnostics& diag);
+/// True once the scene holds more than max_triangles triangles (or positions for them); the
+/// error is reported at `at` the first time only (`reported` remembers it). Shared with the
+/// Mitsuba importer.
+bool over_triangle_limit(const Scene& scene, size_t max_triangles, bool& reported, const SourceLoc& at,
+                         Diagnostics& diag);
 /// An image texture read once per (path, colour space) and kept in scene.textures: its index, or
 /// -1 with an error at `at` (shared by the pbrt and Mitsuba importers).
 int load_texture_image(Scene& scene, std::map<std::string, int>& cache, const std::string& path, bool srgb,

@@ -42,13 +42,18 @@ bool check_indices(const std::vector<int>& indices, size_t vertex_count, const S
 
 }  // namespace
 
-bool Importer::over_triangle_limit(const SourceLoc& at) {
-    if (scene_.triangle_count() <= max_triangles_ && scene_.positions.size() <= max_triangles_ * 3) return false;
-    if (!over_limit_)
-        diag_.error(at, "the scene has " + std::to_string(scene_.triangle_count()) + " triangles after this shape, more than the limit of " +
-                            std::to_string(max_triangles_));
-    over_limit_ = true;
+bool over_triangle_limit(const Scene& scene, size_t max_triangles, bool& reported, const SourceLoc& at,
+                         Diagnostics& diag) {
+    if (scene.triangle_count() <= max_triangles && scene.positions.size() <= max_triangles * 3) return false;
+    if (!reported)
+        diag.error(at, "the scene has " + std::to_string(scene.triangle_count()) + " triangles after this shape, more than the limit of " +
+                           std::to_string(max_triangles));
+    reported = true;
     return true;
+}
+
+bool Importer::over_triangle_limit(const SourceLoc& at) {
+    return pbrt::over_triangle_limit(scene_, max_triangles_, over_limit_, at, diag_);
 }
 
 void Importer::place_shape(const ShapeRecord& s, const Transform& xf, const AreaLightDesc* light) {
