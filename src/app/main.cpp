@@ -118,6 +118,11 @@ int run_command(int argc, char** argv) {
     render->add_option("--write-partial-images", args.partial_every_s,
                        "Write the output image every SECONDS during the render (between passes)")
         ->check(positive_number("--write-partial-images must be a number of seconds > 0", "SECONDS > 0"));
+    render->add_option("--dump-rays", args.dump_rays,
+                       "Write a sample of the traced rays as PREFIX.closest.nrays and PREFIX.shadow.nrays "
+                       "(neumann-bench-accel --rays-file / --shadow-rays-file replays them)");
+    render->add_option("--dump-rays-every", args.dump_rays_every, "With --dump-rays: keep about one ray in N (default 16)")
+        ->check(CLI::Range(1, 1 << 30));
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
     bool fp_traps = false;
     render->add_flag("--fp-traps", fp_traps,

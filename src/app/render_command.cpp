@@ -374,9 +374,21 @@ int run_render(const RenderArgs& args) {
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
     opt.progress = [&](const RenderProgress& p) { bar.update(p); };
 
+    // At most 2^21 rays of each kind (64 MiB per file), those of smallest hash.
+    std::optional<RayLog> ray_log;
+    if (args.dump_rays) {
+        ray_log.emplace(uint32_t(args.dump_rays_every), size_t(1) << 21);
+        scene->ray_log = &*ray_log;
+    }
     if (args.rendering) args.rendering->store(true);
     RenderResult result = integrator->render(*scene, opt);
+    scene->ray_log = nullptr;
     bar.finish();
+    if (ray_log && result.spp > 0 &&
+        !ray_log->write(*args.dump_rays + ".closest.nrays", *args.dump_rays + ".shadow.nrays", io_error)) {
+        print_error(io_error);
+        return 1;
+    }
     if (result.spp > 0 && !observers.finish(result, result.warnings, io_error)) { print_error(io_error); return 1; }
     for (const std::string& w : result.warnings) std::fprintf(stderr, "neumann: warning: %s\n", w.c_str());
     if (!result.error.empty()) {

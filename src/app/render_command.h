@@ -21,6 +21,8 @@ struct RenderArgs {
     std::optional<double> time_s, clamp;
     std::optional<std::string> reference, error_log;  // errors against a reference after every pass
     std::optional<double> partial_every_s;            // --write-partial-images SECONDS
+    std::optional<std::string> dump_rays;             // PREFIX: PREFIX.closest.nrays, PREFIX.shadow.nrays
+    int dump_rays_every = 16;                          // keep about one ray in this many
     bool quiet = false;
     std::vector<std::string>* warnings = nullptr;  // if set, also given the warnings printed
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C

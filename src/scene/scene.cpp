@@ -91,6 +91,7 @@ bool Scene::intersect_past_cutouts(const Ray& ray, Hit& h) const {
 
 bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     // The accelerator rejects NaN/Inf rays itself; spheres reject them through the discriminant.
+    if (ray_log) [[unlikely]] ray_log->offer(ray, false);
     Hit h;
     bool found = accel_->intersect(ray, h);
     if (found && has_cutouts_ && is_cutout(h.prim, h.u, h.v)) found = intersect_past_cutouts(ray, h);
@@ -174,6 +175,7 @@ Vec3f Scene::mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& 
 }
 
 bool Scene::occluded(const Ray& ray) const {
+    if (ray_log) [[unlikely]] ray_log->offer(ray, true);
     if (accel_->occluded(ray)) {
         if (!has_cutouts_) return true;
         // Something is on the ray; walk its closest hits to see whether all of them are holes.

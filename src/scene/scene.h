@@ -12,6 +12,7 @@
 #include "lights/light_sampler.h"
 #include "materials/material.h"
 #include "scene/camera.h"
+#include "scene/ray_log.h"
 
 namespace neumann {
 
@@ -58,6 +59,7 @@ class Scene {
     size_t shape_count = 0;  // shapes as the scene file lists them (a mesh counts once)
     size_t emitting_shape_count = 0;  // those of them that became lights (one per shape, not per triangle)
     double accel_build_ms = 0;
+    RayLog* ray_log = nullptr;  // when set, offered every query (neumann render --dump-rays)
 
     size_t triangle_count() const { return indices.size() / 3; }
     /// Builds the accelerator and the light sampler; call once after filling the arrays.
