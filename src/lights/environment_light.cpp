@@ -43,8 +43,10 @@ Spectrum EnvironmentLight::bilinear(Vec2f uv) const {
     const float x = uv.x * float(w) - 0.5f, y = uv.y * float(h) - 0.5f;
     const float xf = std::floor(x), yf = std::floor(y);
     const float fx = x - xf, fy = y - yf;
-    int x0 = int(xf) % w;
+    // uv.x in [0, 1] puts xf in [-1, w - 1]: wrapping is a compare (no integer division).
+    int x0 = int(xf);
     if (x0 < 0) x0 += w;
+    if (x0 >= w) x0 -= w;
     const int x1 = x0 + 1 == w ? 0 : x0 + 1;  // wraps across the seam
     const int y0 = std::clamp(int(yf), 0, h - 1), y1 = std::clamp(int(yf) + 1, 0, h - 1);  // clamps at the poles
     return (1 - fy) * ((1 - fx) * image.at(x0, y0) + fx * image.at(x1, y0)) +

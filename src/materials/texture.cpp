@@ -1,22 +1,89 @@
 #include "materials/texture.h"
 
+#include <bit>
 #include <cmath>
 
 namespace neumann {
 
+namespace {
+
+/// The two texel columns (or rows) around continuous coordinate c of an n-texel repeating axis, and
+/// the weight of the second. c = frac * n - 0.5 with frac in [0, 1] puts the first in [-1, n - 1]:
+/// wrapping is a compare, not an integer division (eight of them per lookup made texture lookups
+/// 40 % of a path-traced Sponza).
+struct TexelPair {
+    int i0, i1;
+    float w1;
+};
+inline TexelPair texel_pair(float frac, int n) {
+    const float c = frac * float(n) - 0.5f;
+    const float f = std::floor(c);
+    int i0 = int(f);
+    const float w1 = c - f;
+    if (i0 < 0) i0 += n;
+    if (i0 >= n) i0 -= n;
+    const int i1 = i0 + 1 == n ? 0 : i0 + 1;
+    return {i0, i1, w1};
+}
+
+/// uv's fractional part in [0, 1]; 0 for NaN and infinities, which have none.
+inline float wrap_unit(float u) {
+    const float f = u - std::floor(u);
+    return f >= 0 && f <= 1 ? f : 0.0f;
+}
+
+}  // namespace
+
 Spectrum Texture::lookup(Vec2f uv) const {
-    if (image.empty()) return Spectrum(1.0f);
-    float x = (uv.x - std::floor(uv.x)) * float(image.width) - 0.5f;
-    float y = (1 - (uv.y - std::floor(uv.y))) * float(image.height) - 0.5f;
-    int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-    float fx = x - float(x0), fy = y - float(y0);
-    auto texel = [&](int xi, int yi) {
-        xi = ((xi % image.width) + image.width) % image.width;
-        yi = ((yi % image.height) + image.height) % image.height;
-        return image.at(xi, yi);
+    if (image.width <= 0 || image.height <= 0) return Spectrum(1.0f);
+    const TexelPair x = texel_pair(wrap_unit(uv.x), image.width);
+    const TexelPair y = texel_pair(1 - wrap_unit(uv.y), image.height);
+    const size_t r0 = size_t(y.i0) * size_t(image.width), r1 = size_t(y.i1) * size_t(image.width);
+    const float fx = x.w1, fy = y.w1;
+    if (!packed.empty()) {
+        const float* pal = palette.data();
+        auto texel = [&](size_t i) {
+            const uint32_t p = packed[i];
+            return Spectrum(pal[p & 255u], pal[(p >> 8) & 255u], pal[(p >> 16) & 255u]);
+        };
+        return (1 - fy) * ((1 - fx) * texel(r0 + size_t(x.i0)) + fx * texel(r0 + size_t(x.i1))) +
+               fy * ((1 - fx) * texel(r1 + size_t(x.i0)) + fx * texel(r1 + size_t(x.i1)));
+    }
+    const Spectrum* row0 = &image.pixels[r0];
+    const Spectrum* row1 = &image.pixels[r1];
+    return (1 - fy) * ((1 - fx) * row0[x.i0] + fx * row0[x.i1]) + fy * ((1 - fx) * row1[x.i0] + fx * row1[x.i1]);
+}
+
+void Texture::compact() {
+    if (!packed.empty() || image.pixels.empty()) return;
+    // Distinct values by their bits, in an open-addressing table; more than 256: leave it be.
+    constexpr uint32_t k_slots = 1024, k_empty = 0xffffffffu;  // no float channel value has these bits (a NaN)
+    std::vector<uint32_t> keys(k_slots, k_empty);
+    std::vector<uint8_t> index(k_slots, 0);
+    std::vector<float> values;
+    auto slot_of = [&](float v) -> int {
+        const uint32_t bits = std::bit_cast<uint32_t>(v);
+        if (bits == k_empty) return -1;
+        uint32_t h = (bits * 0x9e3779b1u) >> 22;  // 10 bits: k_slots
+        while (keys[h] != k_empty && keys[h] != bits) h = (h + 1) & (k_slots - 1);
+        if (keys[h] == k_empty) {
+            if (values.size() == 256) return -1;
+            keys[h] = bits;
+            index[h] = uint8_t(values.size());
+            values.push_back(v);
+        }
+        return int(h);
     };
-    return (1 - fy) * ((1 - fx) * texel(x0, y0) + fx * texel(x0 + 1, y0)) +
-           fy * ((1 - fx) * texel(x0, y0 + 1) + fx * texel(x0 + 1, y0 + 1));
+    std::vector<uint32_t> out(image.pixels.size());
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+        const Spectrum& c = image.pixels[i];
+        const int sr = slot_of(c.r), sg = slot_of(c.g), sb = slot_of(c.b);
+        if (sr < 0 || sg < 0 || sb < 0) return;
+        out[i] = uint32_t(index[size_t(sr)]) | uint32_t(index[size_t(sg)]) << 8 | uint32_t(index[size_t(sb)]) << 16;
+    }
+    packed = std::move(out);
+    palette = std::move(values);
+    image.pixels = {};  // width and height stay
 }
 
 }  // namespace neumann

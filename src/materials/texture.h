@@ -1,7 +1,9 @@
 // Image textures as materials use them: a bilinear lookup with repeat wrapping, and the slot of a
 // material that refers to one with its uv transform.
 #pragma once
+#include <cstdint>
 #include <string>
+#include <vector>
 #include "core/image.h"
 #include "math/vec.h"
 
@@ -9,9 +11,19 @@ namespace neumann {
 
 /// An image texture sampled bilinearly with repeat wrapping; uv (0,0) is the bottom-left corner.
 struct Texture {
-    Image image;
+    Image image;  // after compact(), only its width and height when the texels were packed
     std::string path;
     Spectrum lookup(Vec2f uv) const;
+    /// Stores an image of at most 256 distinct channel values (every 8-bit texture, whatever its
+    /// decoding) as one byte per channel into a palette of those values: 4 bytes per texel instead
+    /// of 12, the same lookups bit for bit. Lookups in large textures wait on memory (Sponza's
+    /// textures took 40 % of its path-tracing time), so fewer bytes are fewer waits. Images with
+    /// more distinct values (HDR, 16-bit) are left as they are.
+    void compact();
+    bool is_packed() const { return !packed.empty(); }
+
+    std::vector<uint32_t> packed;  // per texel: palette indices of r | g << 8 | b << 16
+    std::vector<float> palette;    // the distinct channel values, up to 256
 };
 
 /// A texture as one material slot uses it: which image, and the uv transform of MTL's -s/-o.

@@ -36,15 +36,31 @@ Distribution1D::Distribution1D(std::span<const float> weights) : func_(weights.s
     }
     cdf_[0] = 0;
     cdf_[n] = 1;
+    if (n >= 32) {
+        guide_.resize(n + 1);
+        for (size_t j = 0; j <= n; ++j)
+            guide_[j] = uint32_t(std::upper_bound(cdf_.begin(), cdf_.end(), float(double(j) / double(n))) - cdf_.begin());
+    }
 }
 
 size_t Distribution1D::find_interval(float u) const {
     // Last i with cdf_[i] <= u: among equal CDF entries (empty cells) it lands on the one that
     // starts a cell of positive width, because u < cdf_[n] = 1.
-    auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-    size_t i = size_t(it - cdf_.begin());
-    i = i == 0 ? 0 : i - 1;
-    return std::min(i, func_.size() - 1);
+    const size_t n = func_.size();
+    if (guide_.empty()) {
+        auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
+        size_t i = size_t(it - cdf_.begin());
+        i = i == 0 ? 0 : i - 1;
+        return std::min(i, n - 1);
+    }
+    // The first index above u lies in (lo, hi] once cdf_[lo] <= u < cdf_[hi]; the guide gives both
+    // bounds for u's bucket, and the two loops undo any rounding of u * n or of j / n.
+    const size_t j = std::min(size_t(u * float(n)), n - 1);
+    size_t lo = guide_[j] - 1, hi = guide_[j + 1];
+    while (lo > 0 && cdf_[lo] > u) --lo;
+    while (hi < n && cdf_[hi] <= u) ++hi;
+    const size_t first_above = size_t(std::upper_bound(cdf_.begin() + std::ptrdiff_t(lo) + 1, cdf_.begin() + std::ptrdiff_t(hi), u) - cdf_.begin());
+    return std::min(first_above - 1, n - 1);
 }
 
 int Distribution1D::cell(float x) const {

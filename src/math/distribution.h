@@ -48,6 +48,10 @@ class Distribution1D {
 
     std::vector<float> func_;  // n clamped weights
     std::vector<float> cdf_;   // n + 1 entries, cdf_[0] = 0, cdf_[n] = 1
+    // Guide table (Chen and Asau 1974): guide_[j] is the first CDF index above j / m, for m = n
+    // buckets of u, so that find_interval searches a few entries instead of the whole CDF. Empty
+    // for small n, where the plain search is as fast.
+    std::vector<uint32_t> guide_;
     float integral_ = 0;
     bool is_zero_ = true;
 };

@@ -11,6 +11,7 @@ void Scene::finalize(AccelKind accel_kind) {
     if (!accel_) accel_ = build_accel(AccelKind::Bvh, input);
     accel_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bounds_ = accel_->bounds();
+    for (Texture& t : textures) t.compact();
     has_vertex_normals_ = false;
     for (const Vec3f& n : normals)
         if (n.x != 0 || n.y != 0 || n.z != 0) { has_vertex_normals_ = true; break; }

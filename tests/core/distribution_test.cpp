@@ -232,6 +232,45 @@ TEST(Distribution1D, RoundTripsAreExact) {
     }
 }
 
+// The cell sample_discrete picks is the last one whose CDF start is <= u, found with the guide
+// table for large n: it must be the cell a plain binary search over the same CDF finds, for every
+// u, including u on the CDF's own values, next to them, and in runs of empty cells.
+TEST(Distribution1D, GuidedSearchFindsTheCellOfAPlainBinarySearch) {
+    Pcg32 rng(test_seed(7), 3);
+    for (int trial = 0; trial < 12; ++trial) {
+        const int n = trial < 4 ? 31 + trial : 1 + int(rng.next_bounded(3000));
+        std::vector<float> w(static_cast<size_t>(n));
+        // Long runs of zeros, and a few cells that dwarf the rest (steep CDF steps).
+        for (float& x : w) x = rng.next_float() < 0.5f ? 0.0f : std::exp(16 * (rng.next_float() - 0.5f));
+        Distribution1D d(w);
+        if (d.is_zero()) continue;
+        // The CDF as the distribution rounds it: its starts are reached by sampling u = cdf[i].
+        std::vector<float> cdf(size_t(n) + 1);
+        {
+            double sum = 0, total = 0;
+            for (float x : w) total += double(x);
+            for (int i = 0; i < n; ++i) { cdf[size_t(i)] = float(sum / total); sum += double(w[size_t(i)]); }
+            cdf[0] = 0;
+            cdf[size_t(n)] = 1;
+        }
+        auto plain = [&](float u) {
+            size_t i = size_t(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin());
+            return int(std::min(i == 0 ? 0 : i - 1, size_t(n) - 1));
+        };
+        std::vector<float> us;
+        for (int k = 0; k < 4000; ++k) us.push_back(rng.next_float());
+        for (float c : cdf)
+            for (float u : {c, next_float_down(c), next_float_up(c)})
+                if (u >= 0 && u < 1) us.push_back(u);
+        for (int j = 0; j <= n; ++j) {
+            const float b = float(double(j) / double(n));
+            for (float u : {b, next_float_down(b), next_float_up(b)})
+                if (u >= 0 && u < 1) us.push_back(u);
+        }
+        for (float u : us) ASSERT_EQ(d.sample_discrete(u), plain(u)) << "n " << n << " u " << u;
+    }
+}
+
 TEST(Distribution2D, RoundTripsAreExact) {
     const std::vector<float> w = test_weights_2d(16, 8);
     Distribution2D d(w, 16, 8);
