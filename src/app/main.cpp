@@ -100,6 +100,8 @@ int run_command(int argc, char** argv) {
     render->add_option("--stats", args.stats, "Write render statistics as JSON to this file");
     render->add_option("--param", args.params,
                        "Integrator parameter NAME=VALUE (repeatable; `neumann info --integrators` lists them)");
+    render->add_option("-D", args.defines,
+                       "Mitsuba scenes: NAME=VALUE replaces <default name=NAME> (repeatable), e.g. -D spp=64");
     render->add_option("--write-strategies", args.write_strategies,
                        "bdpt: write each (s, t) strategy's weighted and unweighted image as EXR into this folder "
                        "(--param write_strategies=DIR)");

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <chrono>
@@ -184,6 +186,23 @@ int run_render(const RenderArgs& args) {
     CropWindow crop;
     if (args.crop && !parse_crop(*args.crop, crop)) {
         print_error("--crop must look like x0,y0,x1,y1 (pixels, x1 and y1 excluded), got '" + *args.crop + "'");
+        return 2;
+    }
+    for (const std::string& d : args.defines) {
+        // NAME=VALUE with a name $NAME can spell (letters, digits, '_'); the value may be empty.
+        const size_t eq = d.find('=');
+        const std::string name = eq == std::string::npos ? d : d.substr(0, eq);
+        const bool name_ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+        });
+        if (eq == std::string::npos || !name_ok) {
+            print_error("-D must look like NAME=VALUE (NAME of letters, digits and '_'), got '" + d + "'");
+            return 2;
+        }
+        load.defines.emplace_back(name, d.substr(eq + 1));
+    }
+    if (!load.defines.empty() && lower_extension(args.scene) != ".xml") {
+        print_error("-D sets a Mitsuba scene's <default> values; '" + args.scene + "' is not a Mitsuba .xml file");
         return 2;
     }
     SamplerKind sampler_kind{};

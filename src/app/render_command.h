@@ -18,6 +18,7 @@ struct RenderArgs {
     std::optional<int> spp, threads, max_depth;
     std::optional<uint64_t> seed;
     std::vector<std::string> params;  // NAME=VALUE, checked against the integrator's declaration
+    std::vector<std::string> defines; // -D NAME=VALUE: a Mitsuba scene's <default> values
     std::optional<double> time_s, clamp;
     std::optional<std::string> reference, error_log;  // errors against a reference after every pass
     std::optional<double> partial_every_s;            // --write-partial-images SECONDS

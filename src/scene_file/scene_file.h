@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 #include "core/diagnostics.h"
 #include "scene/scene.h"
 #include "scene_file/render_settings.h"
@@ -17,6 +19,8 @@ struct SceneLoadOptions {
     // More triangles than this (after any shape) is an error; vertex indices are 32-bit, so the
     // limit is never above 2^32 / 3.
     size_t max_triangles = size_t(1) << 30;
+    // Mitsuba's `-D name=value`: these values replace the file's <default>s (Mitsuba .xml only).
+    std::vector<std::pair<std::string, std::string>> defines;
 };
 
 /// What a scene file holds: the scene to render and how to render it.

@@ -84,6 +84,30 @@ TEST(Cli, RendersEveryFormatAndWritesStats) {
     }
 }
 
+TEST(Cli, DashDOverridesAMitsubaDefaultAndBadOnesAreBadInput) {
+    const std::string xml = std::string(NEU_SOURCE_DIR) + "/tests/data/mitsuba/cornell-box.xml";
+    const fs::path out = scratch("cbox-d.exr"), stats = scratch("stats-d.json");
+    CliRun r = run("render " + xml + " -o " + out.string() + " -D spp=2 -Dres=16 --stats " + stats.string() + " -q");
+    ASSERT_EQ(r.code, 0) << r.err;
+    neumann::Diagnostics diag;
+    auto img = neumann::read_image(out.string(), diag);
+    ASSERT_TRUE(img) << diag.to_string();
+    EXPECT_EQ(img->width, 16);  // the file's <default name="res"> is 512
+    EXPECT_NE(slurp(stats).find("\"spp\": 2"), std::string::npos) << slurp(stats);
+
+    r = run("render " + xml + " -o " + out.string() + " -D spp");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("-D must look like NAME=VALUE (NAME of letters, digits and '_'), got 'spp'"), std::string::npos) << r.err;
+    r = run("render " + xml + " -o " + out.string() + " -D 's p=1'");
+    EXPECT_EQ(r.code, 2);
+    r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " -D spp=2");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("is not a Mitsuba .xml file"), std::string::npos) << r.err;
+    r = run("render " + xml + " -o " + out.string() + " -D sp=2 -D res=8 --spp 1 -q");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: -D sp=2: the scene has no <default name=\"sp\"> and no $sp"), std::string::npos) << r.err;
+}
+
 TEST(Cli, TimeBudgetStopsAndWritesAValidImage) {
     fs::path out = scratch("timed.pfm"), stats = scratch("timed.json");
     CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --time 1 --resolution 64x64 --stats " +

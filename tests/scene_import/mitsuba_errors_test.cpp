@@ -101,7 +101,7 @@ TEST(MitsubaErrors, IdUsedTwice) {
 
 TEST(MitsubaErrors, SubstitutionWithoutADefault) {
     EXPECT_EQ(errors_of(scene("<default name=\"radius\" value=\"2\"/>\n<shape type=\"sphere\"><float name=\"radius\" value=\"$radiu\"/></shape>\n")),
-              "s.xml:5:50: error: '$radiu' has no value (no <default name=\"radiu\"> before it); did you mean '$radius'?\n");
+              "s.xml:5:50: error: '$radiu' has no value (no <default name=\"radiu\"> before it, no -D radiu=...); did you mean '$radius'?\n");
 }
 
 TEST(MitsubaErrors, BadTransforms) {

@@ -249,3 +249,50 @@ TEST(MitsubaImport, TexturesAndIdsAreSharedAndMapped) {
     EXPECT_NEAR(grey.albedo.b, 0.5f, 0.02f);
     std::filesystem::remove_all(dir);
 }
+
+TEST(MitsubaImport, DashDValuesReplaceDefaultsAndAnUnusedOneIsAWarning) {
+    const std::string text = "<scene version=\"3.0.0\">\n"
+                             "<default name=\"spp\" value=\"16\"/>\n<default name=\"res\" value=\"32\"/>\n"
+                             "<emitter type=\"constant\"><rgb name=\"radiance\" value=\"0\"/></emitter>\n"
+                             "<sensor type=\"perspective\"><sampler type=\"independent\"><integer name=\"sample_count\" value=\"$spp\"/></sampler>\n"
+                             "<film type=\"hdrfilm\"><integer name=\"width\" value=\"$res\"/><integer name=\"height\" value=\"$res\"/></film>"
+                             "</sensor>\n</scene>\n";
+    SceneLoadOptions opt;
+    opt.build_accel = false;
+    {
+        Diagnostics diag;
+        LoadedScene s = load_mitsuba_scene_from_string(text, "d.xml", "", diag, opt);
+        ASSERT_TRUE(s) << diag.to_string();
+        EXPECT_EQ(s.settings.spp, 16);
+        EXPECT_EQ(s.scene->camera.width(), 32);
+    }
+    {
+        Diagnostics diag;
+        opt.defines = {{"spp", "64"}, {"res", "8"}, {"res", "12"}};  // the last -D of a name wins
+        LoadedScene s = load_mitsuba_scene_from_string(text, "d.xml", "", diag, opt);
+        ASSERT_TRUE(s) << diag.to_string();
+        EXPECT_EQ(diag.to_string(), "");
+        EXPECT_EQ(s.settings.spp, 64);
+        EXPECT_EQ(s.scene->camera.width(), 12);
+        EXPECT_EQ(s.scene->camera.height(), 12);
+    }
+    {
+        // A $name with no <default> at all takes its value from -D, as in Mitsuba.
+        Diagnostics diag;
+        opt.defines = {{"w", "5"}};
+        std::string no_default = text;
+        no_default.replace(no_default.find("value=\"$res\"/><integer name=\"height\""), 13, "value=\"$w\"/>");
+        LoadedScene s = load_mitsuba_scene_from_string(no_default, "d.xml", "", diag, opt);
+        ASSERT_TRUE(s) << diag.to_string();
+        EXPECT_EQ(s.scene->camera.width(), 5);
+    }
+    {
+        Diagnostics diag;
+        opt.defines = {{"sp", "64"}};
+        LoadedScene s = load_mitsuba_scene_from_string(text, "d.xml", "", diag, opt);
+        ASSERT_TRUE(s);
+        EXPECT_EQ(s.settings.spp, 16);
+        EXPECT_EQ(diag.to_string(), "d.xml: warning: -D sp=64: the scene has no <default name=\"sp\"> and no $sp; the value is not "
+                                    "used; did you mean 'spp'?\n");
+    }
+}

@@ -12,8 +12,12 @@ namespace neumann::mitsuba {
 
 namespace fs = std::filesystem;
 
-Importer::Importer(Scene& scene, RenderSettings& settings, Diagnostics& diag, size_t max_triangles)
-    : scene_(scene), settings_(settings), diag_(diag), max_triangles_(max_triangles), sub_(diag) {
+Importer::Importer(Scene& scene, RenderSettings& settings, Diagnostics& diag, size_t max_triangles,
+                   const std::vector<std::pair<std::string, std::string>>& defines)
+    : scene_(scene), settings_(settings), diag_(diag), max_triangles_(max_triangles), sub_(diag), defines_(defines) {
+    // As in Mitsuba, a -D value is there before any <default>, so the <default> of that name
+    // does not replace it (the first value stands); a later -D of the same name wins.
+    for (const auto& [name, value] : defines_) sub_.values[name] = value;
     // Mitsuba 3's defaults where they differ from the JSON format's: 4 samples (independent
     // sampler), unlimited depth, a Gaussian filter, and images written as radiance.
     settings_.spp = 4;
@@ -105,6 +109,7 @@ void Importer::collect(const XmlDocument& doc, bool main_file) {
         if (tag == "default") {
             auto name = sub_.attr(e, "name");
             auto value = sub_.attr(e, "value");
+            if (name) default_names_.insert(*name);
             if (name && value) sub_.values.emplace(*name, *value);  // the first value stands
         } else if (tag == "include") {
             include(e);
@@ -199,6 +204,17 @@ void Importer::top_level(const Element& e) {
 
 void Importer::finish(const SourceLoc& end) {
     make_camera();
+    // Mitsuba takes a -D the scene never asks for in silence; here it is a warning, since it is
+    // most often a misspelt name (the scene then renders with its own default).
+    for (const auto& [name, value] : defines_) {
+        if (default_names_.count(name) || sub_.used.count(name)) continue;
+        std::vector<std::string> known(default_names_.begin(), default_names_.end());
+        std::string msg = "-D " + name + "=" + value + ": the scene has no <default name=\"" + name + "\"> and no $" + name +
+                          "; the value is not used";
+        const std::string near = closest_match(name, known);
+        if (!near.empty()) msg += "; did you mean '" + near + "'?";
+        diag_.warning(SourceLoc{end.file}, msg);
+    }
     if (!one_sided_.empty()) {
         std::string others;
         for (size_t i = 1; i < one_sided_.size(); ++i) {

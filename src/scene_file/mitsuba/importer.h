@@ -26,7 +26,9 @@ struct TextureValue {
 
 class Importer {
   public:
-    Importer(Scene& scene, RenderSettings& settings, Diagnostics& diag, size_t max_triangles);
+    /// defines: the command line's -D name=value, which take the place of the file's <default>s.
+    Importer(Scene& scene, RenderSettings& settings, Diagnostics& diag, size_t max_triangles,
+             const std::vector<std::pair<std::string, std::string>>& defines = {});
 
     /// Reads the main file (from disk, or `text` when given) and everything it includes.
     void parse_file(const std::string& path);
@@ -99,6 +101,8 @@ class Importer {
     size_t max_triangles_;
     bool over_limit_ = false;
     Substitution sub_;
+    std::vector<std::pair<std::string, std::string>> defines_;
+    std::set<std::string> default_names_;  // every <default>'s name, for the -D check
     std::vector<std::unique_ptr<XmlDocument>> docs_;
     std::vector<std::string> open_files_;  // the include chain, for loops
     std::vector<Element> queue_;           // top-level elements in file order

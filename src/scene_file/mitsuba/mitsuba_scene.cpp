@@ -14,7 +14,8 @@ LoadedScene import(const std::string* path, std::string_view text, const std::st
     LoadedScene out;
     auto scene = std::make_unique<Scene>();
     scene->file = name;
-    mitsuba::Importer importer(*scene, out.settings, diag, std::min(options.max_triangles, size_t(0xFFFFFFFFu / 3)));
+    mitsuba::Importer importer(*scene, out.settings, diag, std::min(options.max_triangles, size_t(0xFFFFFFFFu / 3)),
+                               options.defines);
     if (path) importer.parse_file(*path);
     else importer.parse_text(text, name, base_dir);
     importer.finish(SourceLoc{name});

@@ -61,11 +61,12 @@ std::optional<std::string> Substitution::attr(const Element& e, const char* name
         while (j < raw.size() && (std::isalnum(static_cast<unsigned char>(raw[j])) || raw[j] == '_')) ++j;
         const std::string key = raw.substr(i + 1, j - i - 1);
         if (key.empty()) { out += '$'; continue; }
+        used.insert(key);
         auto it = values.find(key);
         if (it == values.end()) {
             std::vector<std::string> names;
             for (const auto& [k, v] : values) names.push_back(k);
-            std::string msg = "'$" + key + "' has no value (no <default name=\"" + key + "\"> before it)";
+            std::string msg = "'$" + key + "' has no value (no <default name=\"" + key + "\"> before it, no -D " + key + "=...)";
             const std::string near = closest_match(key, names);
             if (!near.empty()) msg += "; did you mean '$" + near + "'?";
             diag_.error(shifted(e.doc->loc(e.node, a), i), msg);

@@ -4,6 +4,7 @@
 // property no reader asked for. Private to scene_file/mitsuba/.
 #pragma once
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,7 @@ class Substitution {
   public:
     explicit Substitution(Diagnostics& diag) : diag_(diag) {}
     std::map<std::string, std::string> values;
+    mutable std::set<std::string> used;  // the names some $name asked for
     /// The attribute with every $name replaced; nullopt after an error (a missing required
     /// attribute, a $name without a value) or when it is absent and optional.
     std::optional<std::string> attr(const Element& e, const char* name, bool required = true) const;
