@@ -292,6 +292,10 @@ int run_render(const RenderArgs& args) {
         return 2;
     }
     Diagnostics param_diag;
+    if (const std::string why = camera_support_error(chosen, scene->camera); !why.empty()) {
+        print_error(args.scene + ": " + why);
+        return 2;
+    }
     std::optional<ParamSet> params = integrator_params(s, chosen, *entry, args.params, param_diag);
     param_diag.print(stderr);
     if (!params) return 2;
@@ -560,8 +564,12 @@ int run_info(const InfoArgs& args) {
     Bounds3f b = sc.bounds();
     AccelStats st = sc.accel()->stats();
     std::printf("scene        %s\n", args.scene.c_str());
-    std::printf("camera       %dx%d, fov %.2f deg%s\n", sc.camera.width(), sc.camera.height(), double(sc.camera.desc().fov_deg),
-                sc.camera.is_pinhole() ? "" : ", thin lens");
+    if (sc.camera.is_orthographic())
+        std::printf("camera       %dx%d, orthographic, extent %.4g\n", sc.camera.width(), sc.camera.height(),
+                    double(sc.camera.desc().ortho_extent));
+    else
+        std::printf("camera       %dx%d, fov %.2f deg%s\n", sc.camera.width(), sc.camera.height(), double(sc.camera.desc().fov_deg),
+                    sc.camera.is_pinhole() ? "" : ", thin lens");
     std::printf("shapes       %zu\n", sc.shape_count);
     std::printf("triangles    %zu\n", sc.triangle_count());
     std::printf("spheres      %zu\n", sc.spheres.size());

@@ -68,6 +68,15 @@ const std::vector<IntegratorEntry>& integrator_table() {
     return table;
 }
 
+std::string camera_support_error(const std::string& integrator, const Camera& camera) {
+    if (!camera.is_orthographic()) return {};
+    for (const char* name : {"light", "bdpt", "vcm", "bpm", "pssmlt", "mmlt", "erpt"})
+        if (integrator == name)
+            return "integrator '" + integrator + "' joins light paths to the camera, which an orthographic camera (a delta in "
+                   "direction) does not allow; use path, photon, ppm, sppm, vpl or lightcuts";
+    return {};
+}
+
 const IntegratorEntry* find_integrator(const std::string& name) {
     for (const IntegratorEntry& e : integrator_table())
         if (name == e.name) return &e;

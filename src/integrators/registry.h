@@ -6,6 +6,7 @@
 #include <vector>
 #include "integrators/integrator.h"
 #include "integrators/params.h"
+#include "scene/camera.h"
 
 namespace neumann {
 
@@ -20,6 +21,11 @@ struct IntegratorEntry {
 const std::vector<IntegratorEntry>& integrator_table();
 /// The row with that name, or nullptr.
 const IntegratorEntry* find_integrator(const std::string& name);
+
+/// Empty when the integrator can render through this camera; else why not. Integrators that join
+/// light paths to the camera (light, bdpt, vcm, bpm, and the MLT methods over BDPT) need a camera
+/// that a surface point can be connected to, which an orthographic one is not (scene/camera.h).
+std::string camera_support_error(const std::string& integrator, const Camera& camera);
 
 /// The parameter table `neumann info --integrators` prints.
 std::string describe_integrators();

@@ -1,7 +1,11 @@
-// Pinhole and thin-lens cameras. Besides generating rays they can be connected to from a surface
+// Pinhole, thin-lens and orthographic cameras. Besides generating rays they can be connected to from a surface
 // point (sample_Wi) and report their importance and its densities (We, pdf_We), which light tracing
 // and bidirectional methods need (Veach 1997, ch. 10; pbrt-v3 16.1).
 // Conventions: the image's right is forward x up (up x forward when mirrored); fov is the full angle across the shorter side.
+// An orthographic camera is a delta in direction (every ray leaves along forward), the mirror image
+// of a directional light: a surface point can never be joined to it by a sampled connection, so
+// sample_Wi finds none and the integrators that join paths to the camera refuse it
+// (integrators/registry.h, camera_support_error).
 #pragma once
 #include <optional>
 #include "math/ray.h"
@@ -10,11 +14,15 @@
 
 namespace neumann {
 
+enum class Projection { Perspective, Orthographic };
+
 struct CameraDesc {
+    Projection projection = Projection::Perspective;
     Vec3f position{0, 0, 0};
     Vec3f look_at{0, 0, -1};
     Vec3f up{0, 1, 0};
-    float fov_deg = 40;
+    float fov_deg = 40;      // perspective
+    float ortho_extent = 2;  // orthographic: the view's size in world units across the image's shorter side
     int width = 512, height = 512;
     float aperture_radius = 0;  // 0 = pinhole
     float focus_distance = 1;
@@ -54,12 +62,13 @@ class Camera {
     const CameraDesc& desc() const { return desc_; }
     const Vec3f& position() const { return desc_.position; }
     const Vec3f& forward() const { return frame_.n; }
-    bool is_pinhole() const { return desc_.aperture_radius <= 0; }
+    bool is_pinhole() const { return !is_orthographic() && desc_.aperture_radius <= 0; }
+    bool is_orthographic() const { return desc_.projection == Projection::Orthographic; }
 
   private:
     CameraDesc desc_;
     Frame frame_;         // s = right, t = up, n = forward (world)
-    float half_w_ = 1, half_h_ = 1;   // image plane extent at distance 1
+    float half_w_ = 1, half_h_ = 1;   // image plane extent at distance 1 (orthographic: in world units)
     float lens_area_ = 1;
 };
 

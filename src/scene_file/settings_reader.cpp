@@ -11,15 +11,21 @@ using json::Value;
 void SceneBuilder::read_camera(const Value& v, const std::string& path) {
     if (!r_.expect_object(v, path, "'camera'")) return;
     std::string type = r_.get_string(v, "type", path, false).value_or("perspective");
-    if (type != "perspective" && type != "thinlens") {
-        r_.error(*v.find("type"), member_path(path, "type"), "unknown camera type '" + type + "' (expected perspective or thinlens)");
+    if (type != "perspective" && type != "thinlens" && type != "orthographic") {
+        r_.error(*v.find("type"), member_path(path, "type"),
+                 "unknown camera type '" + type + "' (expected perspective, thinlens or orthographic)");
     }
     CameraDesc d;
     d.position = r_.get_vec3(v, "position", path, true).value_or(d.position);
     d.look_at = r_.get_vec3(v, "look_at", path, true).value_or(d.look_at);
     d.up = r_.get_vec3(v, "up", path, false).value_or(d.up);
-    d.fov_deg = r_.get_float(v, "fov", path, 40, 0, 180, true);
-    if (d.fov_deg >= 180) r_.error(*v.find("fov"), member_path(path, "fov"), "'fov' must be below 180 degrees");
+    if (type == "orthographic") {
+        d.projection = Projection::Orthographic;
+        d.ortho_extent = r_.get_float(v, "extent", path, 2, 0, infinity, true);
+    } else {
+        d.fov_deg = r_.get_float(v, "fov", path, 40, 0, 180, true);
+        if (d.fov_deg >= 180) r_.error(*v.find("fov"), member_path(path, "fov"), "'fov' must be below 180 degrees");
+    }
     if (const Value* res = v.find("resolution")) {
         std::string p = member_path(path, "resolution");
         if (!res->is_array() || res->array.size() != 2) {
@@ -44,7 +50,7 @@ void SceneBuilder::read_camera(const Value& v, const std::string& path) {
     Vec3f fwd = d.look_at - d.position;
     if (length_squared(fwd) == 0) r_.error(v, path, "camera 'position' and 'look_at' coincide");
     else if (length_squared(cross(fwd, d.up)) == 0) r_.error(v, path, "camera 'up' is parallel to the viewing direction");
-    std::vector<std::string> keys = {"type", "position", "look_at", "up", "fov", "resolution"};
+    std::vector<std::string> keys = {"type", "position", "look_at", "up", type == "orthographic" ? "extent" : "fov", "resolution"};
     if (type == "thinlens") { keys.push_back("aperture"); keys.push_back("focus_distance"); }
     r_.check_keys(v, path, "a " + type + " camera", keys);
     scene_.camera = Camera(d);

@@ -176,3 +176,24 @@ TEST(DirectLighting, EmitterSeenDirectlyShowsItsRadianceOnItsFrontOnly) {
     for (const Spectrum& v : f.pixels) { EXPECT_FLOAT_EQ(v.r, 3); EXPECT_FLOAT_EQ(v.g, 2); EXPECT_FLOAT_EQ(v.b, 1); }
     for (const Spectrum& v : b.pixels) EXPECT_TRUE(v.is_black());
 }
+
+// A diffuse plane of albedo 0.5 under a uniform environment of radiance 1 reflects 0.5 in every
+// direction; an orthographic camera sees it in every pixel. The integrators that join light paths
+// to the camera cannot use an orthographic one and say so (integrators/registry.h).
+TEST(OrthographicCamera, PathTracerSeesTheDiffusePlaneUnderUniformLightAndJoiningIntegratorsRefuse) {
+    auto scene = scene_from_json(R"({
+      "camera": {"type": "orthographic", "position": [0.3, 0.2, 4], "look_at": [0.3, 0.2, 0], "extent": 2, "resolution": [16, 8]},
+      "sampler": {"type": "independent"},
+      "materials": {"m": {"type": "diffuse", "albedo": 0.5}},
+      "shapes": [{"type": "quad", "material": "m", "vertices": [[-5, -5, 0], [5, -5, 0], [5, 5, 0], [-5, 5, 0]]}],
+      "lights": [{"type": "environment", "radiance": [1, 1, 1]}]
+    })");
+    ASSERT_TRUE(scene);
+    ASSERT_TRUE(scene.scene->camera.is_orthographic());
+    Estimate e = region_estimate(scene, "path", 8, 4, 12, [](int, int) { return true; });
+    expect_agrees(e, 0.5, 0.004, "orthographic view of the plane");
+    for (const char* name : {"light", "bdpt", "vcm", "bpm", "pssmlt", "mmlt", "erpt"})
+        EXPECT_NE(camera_support_error(name, scene.scene->camera), "") << name;
+    for (const char* name : {"path", "photon", "sppm", "vpl", "ao"}) EXPECT_EQ(camera_support_error(name, scene.scene->camera), "") << name;
+    EXPECT_EQ(camera_support_error("bdpt", Camera(CameraDesc{})), "");
+}

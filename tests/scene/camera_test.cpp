@@ -154,3 +154,53 @@ TEST(Camera, SampleWiMatchesWeAndLandsOnTheRightPixel) {
     // Points behind the camera cannot be connected.
     EXPECT_FALSE(cam.sample_Wi({0, 0, 1}, {0.5f, 0.5f}));
 }
+
+namespace {
+CameraDesc ortho_desc() {
+    CameraDesc d = desc();
+    d.projection = Projection::Orthographic;
+    d.ortho_extent = 3;  // across the shorter side, the height of 32 pixels
+    return d;
+}
+}  // namespace
+
+TEST(OrthographicCamera, RaysAreParallelAndTheViewHasTheGivenExtent) {
+    Camera cam(ortho_desc());
+    const Ray a = cam.generate_ray({0, 0}, {0.5f, 0.5f}), b = cam.generate_ray({64, 32}, {0.1f, 0.9f});
+    const Ray c = cam.generate_ray({17.3f, 5.1f}, {0.7f, 0.2f});
+    for (const Ray& r : {a, b, c}) {
+        EXPECT_NEAR(r.d.x, 0, 1e-6f);
+        EXPECT_NEAR(r.d.y, 0, 1e-6f);
+        EXPECT_NEAR(r.d.z, -1, 1e-6f);
+        EXPECT_NEAR(r.o.z, 0, 1e-6f);  // on the camera's plane
+    }
+    // Height 3 across 32 pixels, so width 6 across 64; +x to the right, +y up.
+    EXPECT_NEAR(b.o.x - a.o.x, 6, 1e-5f);
+    EXPECT_NEAR(a.o.y - b.o.y, 3, 1e-5f);
+    EXPECT_NEAR(a.o.x, -3, 1e-5f);
+    EXPECT_NEAR(a.o.y, 1.5f, 1e-5f);
+    EXPECT_TRUE(cam.is_orthographic());
+    EXPECT_FALSE(cam.is_pinhole());
+}
+
+TEST(OrthographicCamera, RasterOfInvertsGenerateRayAndImportanceIsADeltaInDirection) {
+    Camera cam(ortho_desc());
+    Pcg32 rng = Pcg32::stream(neumann::stat::test_seed(7), 17);
+    for (int i = 0; i < 100; ++i) {
+        const Vec2f raster{rng.next_float() * 64, rng.next_float() * 32};
+        const Ray r = cam.generate_ray(raster, {0.5f, 0.5f});
+        Vec2f back;
+        ASSERT_TRUE(cam.raster_of(r.o, r.d, back));
+        EXPECT_NEAR(back.x, raster.x, 1e-3f);
+        EXPECT_NEAR(back.y, raster.y, 1e-3f);
+        // W = 1 / A_film (world area 6 x 3) along forward, zero off it.
+        EXPECT_NEAR(cam.We(r.o, r.d).r, 1.0f / 18, 1e-6f);
+        EXPECT_TRUE(cam.We(r.o, normalize(r.d + Vec3f(0.01f, 0, 0))).is_black());
+        float pos = 0, dir = 0;
+        cam.pdf_We(r.d, pos, dir);
+        EXPECT_NEAR(pos, 1.0f / 18, 1e-6f);
+        EXPECT_EQ(dir, 1.0f);
+    }
+    // No sampled connection reaches a delta direction.
+    EXPECT_FALSE(cam.sample_Wi({0.1f, 0.2f, -4}, {0.5f, 0.5f}).has_value());
+}

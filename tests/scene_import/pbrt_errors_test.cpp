@@ -166,10 +166,12 @@ TEST(PbrtWarnings, UnsupportedFeaturesNameTheirLocation) {
                  "s.pbrt:8:1: warning: participating media are not supported; medium \"fog\" is ignored\n");
 }
 
-TEST(PbrtWarnings, OrthographicCameraIsAnError) {
-    EXPECT_EQ(errors_of("Camera \"orthographic\"\nWorldBegin\nLightSource \"point\"\n"),
-              "s.pbrt:1:1: error: camera \"orthographic\" is not supported (neumann has a perspective camera with an optional "
-              "thin lens)\n");
+TEST(PbrtWarnings, RealisticCameraIsAnErrorAndAnOrthographicLensAWarning) {
+    EXPECT_EQ(errors_of("Camera \"realistic\"\nWorldBegin\nLightSource \"point\"\n"),
+              "s.pbrt:1:1: error: camera \"realistic\" is not supported (neumann has perspective, thin-lens and orthographic "
+              "cameras)\n");
+    EXPECT_EQ(warnings_of("Camera \"orthographic\" \"float lensradius\" 0.1\nWorldBegin\nLightSource \"point\"\n"),
+              "s.pbrt:1:23: warning: an orthographic camera with a lens is not supported; it is rendered in focus\n");
 }
 
 // load_scene picks the importer by the extension.

@@ -75,7 +75,8 @@ float auto_photon_radius(const Scene& scene) {
     const CameraDesc& d = scene.camera.desc();
     const float dist = std::max(length(d.look_at - d.position), 1e-6f);
     const int shorter = std::max(1, std::min(d.width, d.height));
-    const float pixel = 2 * dist * std::tan(0.5f * d.fov_deg * pi / 180) / float(shorter);
+    const float view = d.projection == Projection::Orthographic ? d.ortho_extent : 2 * dist * std::tan(0.5f * d.fov_deg * pi / 180);
+    const float pixel = view / float(shorter);
     return 2 * pixel;
 }
 

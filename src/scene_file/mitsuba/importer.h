@@ -82,6 +82,7 @@ class Importer {
 
     struct CameraState {
         bool present = false;
+        bool orthographic = false;
         Transform to_world;
         float fov = 46.79f;  // Mitsuba's default focal_length 50mm, along the diagonal
         std::string fov_axis = "diagonal";

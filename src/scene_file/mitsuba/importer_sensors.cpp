@@ -60,8 +60,8 @@ void Importer::sensor(const Element& e) {
     if (!type_attr) return;
     const std::string& type = *type_attr;
     const std::string what = "sensor '" + type + "'";
-    if (type != "perspective" && type != "thinlens") {
-        diag_.error(e.loc("type"), "sensor '" + type + "' is not supported (supported: perspective, thinlens)");
+    if (type != "perspective" && type != "thinlens" && type != "orthographic") {
+        diag_.error(e.loc("type"), "sensor '" + type + "' is not supported (supported: perspective, thinlens, orthographic)");
         return;
     }
     camera_ = CameraState{};
@@ -69,9 +69,12 @@ void Importer::sensor(const Element& e) {
     camera_.loc = e.loc();
     bool ok = true;
     camera_.to_world = ps.get_transform("to_world", ok);
+    camera_.orthographic = type == "orthographic";
     if (ps.peek("focal_length") && ps.peek("fov"))
         diag_.error(ps.loc_of("focal_length"), "give 'fov' or 'focal_length', not both");
-    if (!ps.peek("fov")) {
+    if (camera_.orthographic) {
+        // Mitsuba's orthographic sensor sees [-1, 1] across the image's width, scaled by to_world.
+    } else if (!ps.peek("fov")) {
         // A 35 mm equivalent focal length ("50mm", Mitsuba's default when there is no fov), along
         // the 36 x 24 mm diagonal.
         const std::string f = ps.get_string("focal_length", "50mm");
@@ -110,7 +113,7 @@ void Importer::sensor(const Element& e) {
     camera_.far_clip = ps.get_float("far_clip", camera_.far_clip);
     camera_.near_loc = ps.loc_of("near_clip");
     camera_.far_loc = ps.loc_of("far_clip");
-    if (type == "perspective") ps.find("focus_distance");  // read by every Mitsuba camera, used by none without a lens
+    if (type != "thinlens") ps.find("focus_distance");  // read by every Mitsuba camera, used by none without a lens
     for (const char* k : {"principal_point_offset_x", "principal_point_offset_y"})
         if (ps.peek(k) && ps.get_float(k, 0) != 0) diag_.warning(ps.loc_of(k), std::string("'") + k + "' is not supported; the image is centred");
     ps.find("shutter_open");
@@ -236,6 +239,10 @@ void Importer::make_camera() {
         half_y = t * h / diag;
     }
     d.fov_deg = 2 * std::atan(std::min(half_x, half_y)) * 180.0f / pi;
+    if (camera_.orthographic) {
+        d.projection = Projection::Orthographic;
+        d.ortho_extent = 2 * length(c.vector({1, 0, 0})) * std::min(w, h) / w;
+    }
     if (camera_.aperture_radius > 0) {
         d.aperture_radius = camera_.aperture_radius;
         d.focus_distance = camera_.focus_distance;

@@ -28,20 +28,26 @@ void Importer::camera(const std::string& type, ParamSet& ps, const SourceLoc& at
     if (auto inv = gs_.ctm.matrix().inverse()) camera_.camera_to_world = Transform(*inv, gs_.ctm.matrix());
     else diag_.error(at, "Camera: the current transform is singular");
     named_coordinate_systems_["camera"] = camera_.camera_to_world;
-    if (type == "orthographic" || type == "realistic" || type == "spherical") {
-        diag_.error(at, "camera \"" + type + "\" is not supported (neumann has a perspective camera with an optional thin lens)");
+    if (type == "realistic" || type == "spherical") {
+        diag_.error(at, "camera \"" + type + "\" is not supported (neumann has perspective, thin-lens and orthographic cameras)");
         return;
     }
-    if (type != "perspective") {
+    if (type != "perspective" && type != "orthographic") {
         diag_.error(at, "unknown camera type \"" + type + "\" (expected perspective, orthographic, realistic or spherical)");
         return;
     }
-    camera_.fov = ps.get_float("fov", 90, diag_);
-    if (!(camera_.fov > 0 && camera_.fov < 180)) {
-        diag_.error(ps.peek("fov")->loc, "'fov' must be in (0, 180) degrees, got " + fmt(camera_.fov));
-        camera_.fov = 90;
+    if (type == "perspective") {
+        camera_.fov = ps.get_float("fov", 90, diag_);
+        if (!(camera_.fov > 0 && camera_.fov < 180)) {
+            diag_.error(ps.peek("fov")->loc, "'fov' must be in (0, 180) degrees, got " + fmt(camera_.fov));
+            camera_.fov = 90;
+        }
     }
     camera_.lens_radius = ps.get_float("lensradius", 0, diag_);
+    if (type == "orthographic" && camera_.lens_radius > 0) {
+        diag_.warning(ps.peek("lensradius")->loc, "an orthographic camera with a lens is not supported; it is rendered in focus");
+        camera_.lens_radius = 0;
+    }
     camera_.focal_distance = ps.get_float("focaldistance", 1e6f, diag_);
     if (camera_.lens_radius < 0) diag_.error(ps.peek("lensradius")->loc, "'lensradius' must not be negative");
     if (!(camera_.focal_distance > 0)) diag_.error(ps.peek("focaldistance")->loc, "'focaldistance' must be positive");
@@ -69,7 +75,9 @@ void Importer::make_camera() {
     d.up = up;
     // pbrt's raster x follows camera-space +x; neumann's follows forward x up unless mirrored.
     d.mirrored = dot(right, cross(forward, up)) < 0;
-    float tan_half = std::tan(radians(camera_.fov) * 0.5f);
+    // pbrt's orthographic camera sees screen space [-1, 1] on the shorter axis, in camera-space units.
+    const bool ortho = camera_.type == "orthographic";
+    float tan_half = ortho ? 1.0f : std::tan(radians(camera_.fov) * 0.5f);
     if (camera_.screen_window) {
         const std::vector<float>& w = *camera_.screen_window;
         const float aspect = float(d.width) / float(d.height);
@@ -83,7 +91,13 @@ void Importer::make_camera() {
                                        "supported; the default window is used");
         }
     }
-    d.fov_deg = 2 * std::atan(tan_half) * 180.0f / pi;
+    if (ortho) {
+        d.projection = Projection::Orthographic;
+        // Camera-space units are world units scaled by the camera transform (uniformly, we assume).
+        d.ortho_extent = 2 * tan_half * length(c.vector({0, 1, 0}));
+    } else {
+        d.fov_deg = 2 * std::atan(tan_half) * 180.0f / pi;
+    }
     if (camera_.lens_radius > 0) {
         d.aperture_radius = camera_.lens_radius;
         d.focus_distance = camera_.focal_distance;
