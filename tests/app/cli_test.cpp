@@ -108,6 +108,18 @@ TEST(Cli, DashDOverridesAMitsubaDefaultAndBadOnesAreBadInput) {
     EXPECT_NE(r.err.find("warning: -D sp=2: the scene has no <default name=\"sp\"> and no $sp"), std::string::npos) << r.err;
 }
 
+TEST(Cli, OrthographicCameraRendersWithPathAndIsRefusedByBdpt) {
+    const fs::path scene = scratch("ortho.json"), out = scratch("ortho.exr");
+    std::ofstream(scene) << R"({"camera": {"type": "orthographic", "position": [0, 0, 4], "look_at": [0, 0, 0], "extent": 2,
+      "resolution": [8, 8]}, "shapes": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}],
+      "lights": [{"type": "environment", "radiance": [1, 1, 1]}]})";
+    CliRun r = run("render " + scene.string() + " -o " + out.string() + " --spp 1 -q");
+    EXPECT_EQ(r.code, 0) << r.err;
+    r = run("render " + scene.string() + " -o " + out.string() + " --spp 1 --integrator bdpt -q");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("integrator 'bdpt' joins light paths to the camera, which an orthographic camera"), std::string::npos) << r.err;
+}
+
 TEST(Cli, TimeBudgetStopsAndWritesAValidImage) {
     fs::path out = scratch("timed.pfm"), stats = scratch("timed.json");
     CliRun r = run("render " + scenes + "/cornell-box.json -o " + out.string() + " --time 1 --resolution 64x64 --stats " +

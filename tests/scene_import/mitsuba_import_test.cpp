@@ -296,3 +296,17 @@ TEST(MitsubaImport, DashDValuesReplaceDefaultsAndAnUnusedOneIsAWarning) {
                                     "used; did you mean 'spp'?\n");
     }
 }
+
+TEST(MitsubaImport, OrthographicSensorSpansTwoUnitsAcrossTheWidthScaledByToWorld) {
+    LoadedScene s = mitsuba_from_string(scene(
+        "<sensor type=\"orthographic\"><transform name=\"to_world\"><scale value=\"3\"/>"
+        "<lookat origin=\"0 0 5\" target=\"0 0 0\" up=\"0 1 0\"/></transform>\n"
+        "<film type=\"hdrfilm\"><integer name=\"width\" value=\"200\"/><integer name=\"height\" value=\"100\"/></film></sensor>\n"));
+    ASSERT_TRUE(s);
+    ASSERT_TRUE(s.scene->camera.is_orthographic());
+    // [-1, 1] across the width times 3 is 6 wide, so 3 across the height (the shorter side).
+    EXPECT_NEAR(s.scene->camera.desc().ortho_extent, 3, 1e-5f);
+    const Ray a = s.scene->camera.generate_ray({0, 50}, {0.5f, 0.5f}), b = s.scene->camera.generate_ray({200, 50}, {0.5f, 0.5f});
+    EXPECT_NEAR(length(a.o - b.o), 6, 1e-4f);
+    EXPECT_NEAR(a.d.z, -1, 1e-6f);
+}

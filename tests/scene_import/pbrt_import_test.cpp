@@ -188,3 +188,20 @@ TEST(PbrtImport, MaterialsMapToOurBsdfs) {
     EXPECT_FLOAT_EQ(copper.alpha, 0.01f);
     EXPECT_EQ(copper.eta.g, pbrt::named_metal_spectrum("metal-Cu-eta")->g);  // pbrt's default conductor
 }
+
+TEST(PbrtImport, OrthographicCameraSeesScreenSpaceAcrossTheShorterSide) {
+    // Screen space spans [-1, 1] on the shorter (y) axis: an extent of 2, times a zoom of 2 by the
+    // screen window; the rays are parallel to the camera's +z.
+    for (const auto& [window, extent] : std::vector<std::pair<std::string, float>>{{"", 2.0f}, {" \"float screenwindow\" [-4 4 -2 2]", 4.0f}}) {
+        LoadedScene s = pbrt_from_string("Film \"rgb\" \"integer xresolution\" 200 \"integer yresolution\" 100\n"
+                                         "LookAt 0 0 5  0 0 0  0 1 0\nCamera \"orthographic\"" + window + "\n"
+                                         "WorldBegin\nLightSource \"point\"\nShape \"sphere\"\n");
+        ASSERT_TRUE(s);
+        ASSERT_TRUE(s.scene->camera.is_orthographic());
+        EXPECT_NEAR(s.scene->camera.desc().ortho_extent, extent, 1e-5f);
+        const Ray a = s.scene->camera.generate_ray({0, 0}, {0.5f, 0.5f}), b = s.scene->camera.generate_ray({200, 100}, {0.5f, 0.5f});
+        EXPECT_NEAR(std::abs(a.o.y - b.o.y), extent, 1e-4f);
+        EXPECT_NEAR(std::abs(a.o.x - b.o.x), 2 * extent, 1e-4f);
+        EXPECT_NEAR(a.d.z, -1, 1e-6f);
+    }
+}
