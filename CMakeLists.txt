@@ -44,6 +44,9 @@ if(NOT TARGET pugixml::pugixml)
   pkg_check_modules(PUGIXML REQUIRED IMPORTED_TARGET pugixml)
   add_library(pugixml::pugixml ALIAS PkgConfig::PUGIXML)
 endif()
+# The glTF importer (src/scene_file/gltf/) uses Debian's libtinygltf-dev, a shared library with
+# its CMake package (so no TINYGLTF_IMPLEMENTATION here; README.Debian).
+find_package(TinyGLTF REQUIRED)
 if(NEU_ENABLE_EMBREE)
   find_package(embree 3 QUIET)
   if(NOT embree_FOUND)

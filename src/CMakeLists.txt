@@ -47,8 +47,10 @@ neu_layer(neu_lights DIRS lights DEPS neu_core)
 neu_layer(neu_range_search DIRS range_search DEPS neu_core)
 neu_layer(neu_film DIRS film DEPS neu_core neu_io)
 neu_layer(neu_scene DIRS scene DEPS neu_accel neu_materials neu_lights)
-neu_layer(neu_scene_file DIRS scene_file scene_file/pbrt scene_file/mitsuba DEPS neu_scene neu_io neu_samplers neu_film
-          PRIVATE_DEPS pugixml::pugixml)
+neu_layer(neu_scene_file DIRS scene_file scene_file/pbrt scene_file/mitsuba scene_file/gltf DEPS neu_scene neu_io neu_samplers neu_film
+          PRIVATE_DEPS pugixml::pugixml TinyGLTF::TinyGLTF)
+# tiny_gltf.h includes <stb_image.h>, which Debian's libstb-dev puts in /usr/include/stb.
+target_include_directories(neu_scene_file SYSTEM PRIVATE /usr/include/stb)
 neu_layer(neu_integrators DIRS integrators integrators/photon integrators/vcm integrators/many_lights integrators/mlt DEPS neu_scene_file neu_range_search)
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.

@@ -15,7 +15,7 @@ build_dir="${NEU_BUILD_DIR:-build}"
 jobs="${NEU_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake ninja-build pkg-config libtbb-dev libopenexr-dev libstb-dev
-          nlohmann-json3-dev libpugixml-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
+          nlohmann-json3-dev libpugixml-dev libtinygltf-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
 # The tests open the HTML report of `neumann compare` in headless Chromium.
 if [ "$mode" = test ]; then packages+=(chromium); fi
 . tools/install_missing.sh

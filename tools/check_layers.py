@@ -25,7 +25,7 @@ LAYERS = {
     "neu_range_search": (["range_search"], ["neu_core"]),
     "neu_film": (["film"], ["neu_core", "neu_io"]),
     "neu_scene": (["scene"], ["neu_accel", "neu_materials", "neu_lights"]),
-    "neu_scene_file": (["scene_file", "scene_file/pbrt", "scene_file/mitsuba"], ["neu_scene", "neu_io", "neu_samplers", "neu_film"]),
+    "neu_scene_file": (["scene_file", "scene_file/pbrt", "scene_file/mitsuba", "scene_file/gltf"], ["neu_scene", "neu_io", "neu_samplers", "neu_film"]),
     "neu_integrators": (["integrators", "integrators/photon", "integrators/vcm", "integrators/many_lights", "integrators/mlt"], ["neu_scene_file", "neu_range_search"]),
     "app": (["app"], ["neu_integrators"]),
 }

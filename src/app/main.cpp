@@ -78,7 +78,7 @@ int run_command(int argc, char** argv) {
 
     RenderArgs args;
     auto* render = app.add_subcommand("render", "Render a scene to an image");
-    render->add_option("scene", args.scene, "Scene file: JSON, pbrt-v4 (.pbrt) or Mitsuba 3 (.xml)")->required();
+    render->add_option("scene", args.scene, "Scene file: JSON, pbrt-v4 (.pbrt), Mitsuba 3 (.xml) or glTF 2.0 (.gltf, .glb)")->required();
     render->add_option("-o,--output", args.output, "Output image: .exr/.pfm (linear float), .hdr (RGBE), .png (tone-mapped sRGB); default: SCENE.png, or a .pbrt file's Film filename");
     render->add_option("--integrator", args.integrator, "Integrator: path, light, bdpt, ao, normals, albedo");
     render->add_option("--spp", args.spp, "Samples per pixel")->check(CLI::Range(1, 1 << 24));
@@ -128,7 +128,7 @@ int run_command(int argc, char** argv) {
 
     InfoArgs info_args;
     auto* info = app.add_subcommand("info", "Describe a scene (shapes, triangles, lights, materials, bounds) or the integrators");
-    info->add_option("scene", info_args.scene, "Scene file: JSON, pbrt-v4 (.pbrt) or Mitsuba 3 (.xml)");
+    info->add_option("scene", info_args.scene, "Scene file: JSON, pbrt-v4 (.pbrt), Mitsuba 3 (.xml) or glTF 2.0 (.gltf, .glb)");
     info->add_flag("--integrators", info_args.integrators, "List every integrator with its parameters, types, defaults and ranges");
     info->add_option("--accel", info_args.accel,
                      "Acceleration structure to build and time (with --accel-stats a comma-separated list, e.g. "

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/read_file.h"
+#include "scene_file/gltf/gltf_scene.h"
 #include "scene_file/mitsuba/mitsuba_scene.h"
 #include "scene_file/pbrt/pbrt_scene.h"
 #include "scene_file/scene_builder.h"
@@ -67,6 +68,7 @@ LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLo
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext == ".pbrt") return load_pbrt_scene(path, diag, options);
     if (ext == ".xml") return load_mitsuba_scene(path, diag, options);
+    if (ext == ".gltf" || ext == ".glb") return load_gltf_scene(path, diag, options);
     std::string error;
     auto text = read_whole_file(path, error);
     if (!text) {

@@ -30,8 +30,8 @@ struct LoadedScene {
     explicit operator bool() const { return scene != nullptr; }
 };
 
-/// Loads a scene file, JSON, pbrt-v4 (by the extension .pbrt; scene_file/pbrt/pbrt_scene.h) or
-/// Mitsuba 3 (.xml; scene_file/mitsuba/mitsuba_scene.h);
+/// Loads a scene file, JSON, pbrt-v4 (by the extension .pbrt; scene_file/pbrt/pbrt_scene.h),
+/// Mitsuba 3 (.xml; scene_file/mitsuba/mitsuba_scene.h) or glTF 2.0 (.gltf, .glb; scene_file/gltf/gltf_scene.h);
 /// relative paths resolve against its folder. No scene when diag has errors.
 LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options = {});
 

@@ -2,7 +2,7 @@
 #   NEUMANN_FUZZ=ON (clang): fuzz_<name>, libFuzzer + ASan + UBSan; tools/fuzz.sh runs them.
 #   Every build with tests: fuzz_replay_<name>, the same code under a plain main(), run by ctest on
 #   the seed corpus and the regression inputs (tests/fuzz/corpus/<name>, tests/fuzz/regressions/<name>).
-set(NEU_FUZZ_TARGETS scene_json scene_pbrt scene_mitsuba obj ply hdr pfm texture)
+set(NEU_FUZZ_TARGETS scene_json scene_pbrt scene_mitsuba scene_gltf obj ply hdr pfm texture)
 
 foreach(name ${NEU_FUZZ_TARGETS})
   if(NEUMANN_FUZZ)
