@@ -274,8 +274,8 @@ void Importer::finish() {
 
 void Importer::run(std::string_view bytes, const std::string& name, const std::string& base_dir) {
     name_ = name;
-    // glTF files carry no render settings: the JSON format's defaults, with images written as
-    // radiance-faithful sRGB (no filmic curve) as the glTF sample viewers show them.
+    // glTF files carry no render settings: the JSON format's defaults, and no tone curve (as for
+    // Mitsuba files; glTF viewers differ in their tone mapping).
     settings_.tonemap = ToneMap::None;
     if (!parse(bytes, base_dir)) return;
     warn_unsupported();
