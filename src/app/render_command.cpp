@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <chrono>
@@ -186,6 +188,23 @@ int run_render(const RenderArgs& args) {
         print_error("--crop must look like x0,y0,x1,y1 (pixels, x1 and y1 excluded), got '" + *args.crop + "'");
         return 2;
     }
+    for (const std::string& d : args.defines) {
+        // NAME=VALUE with a name $NAME can spell (letters, digits, '_'); the value may be empty.
+        const size_t eq = d.find('=');
+        const std::string name = eq == std::string::npos ? d : d.substr(0, eq);
+        const bool name_ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+        });
+        if (eq == std::string::npos || !name_ok) {
+            print_error("-D must look like NAME=VALUE (NAME of letters, digits and '_'), got '" + d + "'");
+            return 2;
+        }
+        load.defines.emplace_back(name, d.substr(eq + 1));
+    }
+    if (!load.defines.empty() && lower_extension(args.scene) != ".xml") {
+        print_error("-D sets a Mitsuba scene's <default> values; '" + args.scene + "' is not a Mitsuba .xml file");
+        return 2;
+    }
     SamplerKind sampler_kind{};
     if (args.sampler && !parse_sampler_kind(*args.sampler, sampler_kind)) {
         print_error("unknown --sampler '" + *args.sampler + "' (expected independent, stratified or sobol)");
@@ -273,6 +292,10 @@ int run_render(const RenderArgs& args) {
         return 2;
     }
     Diagnostics param_diag;
+    if (const std::string why = camera_support_error(chosen, scene->camera); !why.empty()) {
+        print_error(args.scene + ": " + why);
+        return 2;
+    }
     std::optional<ParamSet> params = integrator_params(s, chosen, *entry, args.params, param_diag);
     param_diag.print(stderr);
     if (!params) return 2;
@@ -553,8 +576,12 @@ int run_info(const InfoArgs& args) {
     Bounds3f b = sc.bounds();
     AccelStats st = sc.accel()->stats();
     std::printf("scene        %s\n", args.scene.c_str());
-    std::printf("camera       %dx%d, fov %.2f deg%s\n", sc.camera.width(), sc.camera.height(), double(sc.camera.desc().fov_deg),
-                sc.camera.is_pinhole() ? "" : ", thin lens");
+    if (sc.camera.is_orthographic())
+        std::printf("camera       %dx%d, orthographic, extent %.4g\n", sc.camera.width(), sc.camera.height(),
+                    double(sc.camera.desc().ortho_extent));
+    else
+        std::printf("camera       %dx%d, fov %.2f deg%s\n", sc.camera.width(), sc.camera.height(), double(sc.camera.desc().fov_deg),
+                    sc.camera.is_pinhole() ? "" : ", thin lens");
     std::printf("shapes       %zu\n", sc.shape_count);
     std::printf("triangles    %zu\n", sc.triangle_count());
     std::printf("spheres      %zu\n", sc.spheres.size());

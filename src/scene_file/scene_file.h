@@ -5,6 +5,8 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 #include "core/diagnostics.h"
 #include "scene/scene.h"
 #include "scene_file/render_settings.h"
@@ -17,6 +19,8 @@ struct SceneLoadOptions {
     // More triangles than this (after any shape) is an error; vertex indices are 32-bit, so the
     // limit is never above 2^32 / 3.
     size_t max_triangles = size_t(1) << 30;
+    // Mitsuba's `-D name=value`: these values replace the file's <default>s (Mitsuba .xml only).
+    std::vector<std::pair<std::string, std::string>> defines;
 };
 
 /// What a scene file holds: the scene to render and how to render it.
@@ -26,8 +30,8 @@ struct LoadedScene {
     explicit operator bool() const { return scene != nullptr; }
 };
 
-/// Loads a scene file, JSON, pbrt-v4 (by the extension .pbrt; scene_file/pbrt/pbrt_scene.h) or
-/// Mitsuba 3 (.xml; scene_file/mitsuba/mitsuba_scene.h);
+/// Loads a scene file, JSON, pbrt-v4 (by the extension .pbrt; scene_file/pbrt/pbrt_scene.h),
+/// Mitsuba 3 (.xml; scene_file/mitsuba/mitsuba_scene.h) or glTF 2.0 (.gltf, .glb; scene_file/gltf/gltf_scene.h);
 /// relative paths resolve against its folder. No scene when diag has errors.
 LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options = {});
 
