@@ -545,6 +545,14 @@ int run_info(const InfoArgs& args) {
                 sc.camera.is_pinhole() ? "" : ", thin lens");
     std::printf("shapes       %zu\n", sc.shape_count);
     std::printf("triangles    %zu\n", sc.triangle_count());
+    if (const Accel* ia = sc.instance_accel()) {
+        // Instanced meshes: stored once per prototype, placed once per instance.
+        size_t stored = 0, placed = 0;
+        for (const MeshPrototype& p : sc.prototypes) stored += p.triangle_count();
+        for (const MeshInstance& in : sc.instances) placed += sc.prototypes[in.prototype].triangle_count();
+        std::printf("instances    %zu of %zu prototypes: %zu triangles stored, %zu placed; two-level structure %.1f MB, built in %.2f ms\n",
+                    sc.instances.size(), sc.prototypes.size(), stored, placed, double(ia->stats().bytes) / 1e6, ia->stats().build_ms);
+    }
     std::printf("spheres      %zu\n", sc.spheres.size());
     std::printf("materials    %zu\n", sc.materials.size() - 1);
     std::printf("textures     %zu\n", sc.textures.size());

@@ -1,19 +1,85 @@
 #include "scene/scene.h"
 
 #include <chrono>
+#include "accel/instance_bvh.h"
 
 namespace neumann {
 
+namespace {
+bool any_nonzero(const std::vector<Vec3f>& normals) {
+    for (const Vec3f& n : normals)
+        if (n.x != 0 || n.y != 0 || n.z != 0) return true;
+    return false;
+}
+}  // namespace
+
+void Scene::flatten_instance(size_t i) {
+    const MeshInstance& inst = instances[i];
+    const MeshPrototype& proto = prototypes[inst.prototype];
+    const Transform& xf = inst.object_to_world;
+    const uint32_t base = uint32_t(positions.size());
+    // The same arithmetic as the scene readers' add_triangles, so a flattened instance has the
+    // vertices a mesh placed by that transform would have.
+    for (size_t v = 0; v < proto.positions.size(); ++v) {
+        positions.push_back(xf.point(proto.positions[v]));
+        Vec3f n(0.0f);
+        if (v < proto.normals.size()) {
+            n = xf.normal(proto.normals[v]);
+            const float l = length(n);
+            n = l > 0 && std::isfinite(l) ? n / l : Vec3f(0.0f);
+        }
+        normals.push_back(n);
+        uvs.push_back(v < proto.uvs.size() ? proto.uvs[v] : Vec2f(0, 0));
+    }
+    for (size_t t = 0; t < proto.triangle_count(); ++t) {
+        const uint32_t k1 = inst.flip_winding ? 2 : 1, k2 = inst.flip_winding ? 1 : 2;
+        indices.insert(indices.end(), {base + proto.indices[3 * t], base + proto.indices[3 * t + k1],
+                                       base + proto.indices[3 * t + k2]});
+        tri_material.push_back(inst.material >= 0 ? uint32_t(inst.material) : proto.tri_material[t]);
+        tri_light.push_back(-1);
+    }
+}
+
 void Scene::finalize(AccelKind accel_kind) {
+    // A prototype placed once shares nothing: its triangles join the world list instead.
+    {
+        std::vector<uint32_t> uses(prototypes.size(), 0);
+        for (const MeshInstance& in : instances)
+            if (in.prototype < prototypes.size()) ++uses[in.prototype];
+        std::vector<MeshInstance> kept;
+        for (size_t i = 0; i < instances.size(); ++i) {
+            if (instances[i].prototype >= prototypes.size()) continue;
+            if (uses[instances[i].prototype] == 1) flatten_instance(i);
+            else kept.push_back(instances[i]);
+        }
+        instances = std::move(kept);
+    }
     TriangleInput input{positions, indices};
     auto t0 = std::chrono::steady_clock::now();
     accel_ = build_accel(accel_kind, input);
     if (!accel_) accel_ = build_accel(AccelKind::Bvh, input);
-    accel_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bounds_ = accel_->bounds();
-    has_vertex_normals_ = false;
-    for (const Vec3f& n : normals)
-        if (n.x != 0 || n.y != 0 || n.z != 0) { has_vertex_normals_ = true; break; }
+    instance_accel_.reset();
+    prototype_has_normals_.assign(prototypes.size(), 0);
+    if (!instances.empty()) {
+        // Our own structures below the top level, whatever the world list uses (Embree included:
+        // the hot core of instanced traversal is ours).
+        const AccelKind bottom = accel_kind == AccelKind::Embree ? AccelKind::Bvh : accel_kind;
+        std::vector<std::unique_ptr<Accel>> built(prototypes.size());
+        std::vector<uint32_t> uses(prototypes.size(), 0);
+        for (const MeshInstance& in : instances) ++uses[in.prototype];
+        for (size_t p = 0; p < prototypes.size(); ++p) {
+            if (uses[p] == 0) continue;  // flattened or never placed
+            built[p] = build_accel(bottom, TriangleInput{prototypes[p].positions, prototypes[p].indices});
+            prototype_has_normals_[p] = any_nonzero(prototypes[p].normals);
+        }
+        std::vector<InstanceInput> placed(instances.size());
+        for (size_t i = 0; i < instances.size(); ++i) placed[i] = {instances[i].prototype, instances[i].object_to_world};
+        instance_accel_ = build_instance_bvh(std::move(built), placed);
+        bounds_.extend(instance_accel_->bounds());
+    }
+    accel_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    has_vertex_normals_ = any_nonzero(normals);
     material_flags_.assign(materials.size(), 0);
     for (size_t i = 0; i < materials.size(); ++i) {
         const Material& m = materials[i];
@@ -25,8 +91,14 @@ void Scene::finalize(AccelKind accel_kind) {
         material_flags_[i] = f;
     }
     has_cutouts_ = false;
+    auto cutout = [&](uint32_t m) { return m < material_flags_.size() && (material_flags_[m] & k_cutout); };
     for (uint32_t m : tri_material)
-        if (m < material_flags_.size() && (material_flags_[m] & k_cutout)) { has_cutouts_ = true; break; }
+        if (cutout(m)) { has_cutouts_ = true; break; }
+    for (const MeshInstance& in : instances) {
+        if (in.material >= 0) { has_cutouts_ |= cutout(uint32_t(in.material)); continue; }
+        for (uint32_t m : prototypes[in.prototype].tri_material)
+            if (cutout(m)) { has_cutouts_ = true; break; }
+    }
     for (const auto& s : spheres) {
         bounds_.extend(s.center - Vec3f(s.radius));
         bounds_.extend(s.center + Vec3f(s.radius));
@@ -64,17 +136,103 @@ bool intersect_sphere(const Sphere& s, const Ray& ray, float tmax, float& t_out)
     return true;
 }
 
+// The bound on the error of xf(q) for a point q known to within q_error (pbrt-v4,
+// Transform::operator()(Point3fi)), plus the rounding a spawned ray's origin meets on its way
+// back into object space (world_to_object applied to p, mapped to world by |M|): offsetting past
+// both keeps instanced surfaces from shadowing themselves.
+Vec3f transformed_point_error(const Transform& xf, const Vec3f& q, const Vec3f& q_error) {
+    const auto& m = xf.matrix().m;
+    const Transform world_to_object = xf.inverse();
+    const auto& mi = world_to_object.matrix().m;
+    const Vec3f p = xf.point(q);
+    Vec3f back;
+    for (int r = 0; r < 3; ++r)
+        back[r] = gamma_bound(3) * (std::abs(mi[r][0] * p.x) + std::abs(mi[r][1] * p.y) + std::abs(mi[r][2] * p.z) +
+                                    std::abs(mi[r][3]));
+    Vec3f e;
+    for (int r = 0; r < 3; ++r) {
+        const float m0 = std::abs(m[r][0]), m1 = std::abs(m[r][1]), m2 = std::abs(m[r][2]);
+        e[r] = (gamma_bound(3) + 1) * (m0 * (q_error.x + back.x) + m1 * (q_error.y + back.y) + m2 * (q_error.z + back.z)) +
+               gamma_bound(3) * (std::abs(m[r][0] * q.x) + std::abs(m[r][1] * q.y) + std::abs(m[r][2] * q.z) + std::abs(m[r][3]));
+    }
+    return e;
+}
+
 }  // namespace
 
-bool Scene::is_cutout(uint32_t prim, float u, float v) const {
-    const uint32_t mi = tri_material[prim];
+uint32_t Scene::hit_material(const Hit& h) const {
+    if (h.instance == invalid_prim) return tri_material[h.prim];
+    const MeshInstance& in = instances[h.instance];
+    return in.material >= 0 ? uint32_t(in.material) : prototypes[in.prototype].tri_material[h.prim];
+}
+
+Vec2f Scene::hit_uv(const Hit& h) const {
+    const bool inst = h.instance != invalid_prim;
+    const std::vector<Vec2f>& uv = inst ? prototypes[instances[h.instance].prototype].uvs : uvs;
+    const uint32_t* idx = inst ? &prototypes[instances[h.instance].prototype].indices[size_t(h.prim) * 3]
+                               : &indices[size_t(h.prim) * 3];
+    if (uv.empty()) return Vec2f(0, 0);
+    return (1 - h.u - h.v) * uv[idx[0]] + h.u * uv[idx[1]] + h.v * uv[idx[2]];
+}
+
+Scene::HitTriangle Scene::hit_triangle(const Hit& h) const {
+    HitTriangle tri;
+    tri.material = hit_material(h);
+    if (h.instance == invalid_prim) {
+        const uint32_t* idx = &indices[size_t(h.prim) * 3];
+        for (int k = 0; k < 3; ++k) {
+            tri.p[k] = positions[idx[k]];
+            tri.n[k] = normals[idx[k]];
+            tri.uv[k] = uvs[idx[k]];
+        }
+        tri.has_normals = has_vertex_normals_;
+        tri.light = tri_light[h.prim];
+        return tri;
+    }
+    // World-space corners by the same arithmetic as flatten_instance, so that normals and tangent
+    // frames are those of the flattened triangle.
+    const MeshInstance& in = instances[h.instance];
+    const MeshPrototype& proto = prototypes[in.prototype];
+    const uint32_t* idx = &proto.indices[size_t(h.prim) * 3];
+    tri.has_normals = prototype_has_normals_[in.prototype] != 0;
+    for (int k = 0; k < 3; ++k) {
+        tri.p[k] = in.object_to_world.point(proto.positions[idx[k]]);
+        tri.uv[k] = idx[k] < proto.uvs.size() ? proto.uvs[idx[k]] : Vec2f(0, 0);
+        tri.n[k] = Vec3f(0.0f);
+        if (tri.has_normals && idx[k] < proto.normals.size()) {
+            const Vec3f n = in.object_to_world.normal(proto.normals[idx[k]]);
+            const float l = length(n);
+            tri.n[k] = l > 0 && std::isfinite(l) ? n / l : Vec3f(0.0f);
+        }
+    }
+    return tri;
+}
+
+bool Scene::is_cutout(const Hit& h) const {
+    const uint32_t mi = hit_material(h);
     if (!(material_flags_[mi] & k_cutout)) return false;
-    const uint32_t* idx = &indices[size_t(prim) * 3];
-    const Vec2f uv = (1 - u - v) * uvs[idx[0]] + u * uvs[idx[1]] + v * uvs[idx[2]];
-    const float coverage = coverage_at(materials[mi], textures, uv);
+    const float coverage = coverage_at(materials[mi], textures, hit_uv(h));
     // A fixed threshold rather than a stochastic test: the same ray sees the same holes whatever
     // the sampler, thread count or integrator, and shadow rays agree with camera rays.
     return coverage < Material::cutout_threshold;
+}
+
+bool Scene::intersect_triangles(const Ray& ray, Hit& h) const {
+    bool found = accel_->intersect(ray, h);
+    if (instance_accel_) {
+        Ray r = ray;
+        if (found) r.tmax = h.t;
+        Hit hi;
+        if (instance_accel_->intersect(r, hi) && (!found || hi.t < h.t)) {
+            h = hi;
+            found = true;
+        }
+    }
+    return found;
+}
+
+bool Scene::occluded_triangles(const Ray& ray) const {
+    return accel_->occluded(ray) || (instance_accel_ && instance_accel_->occluded(ray));
 }
 
 bool Scene::intersect_past_cutouts(const Ray& ray, Hit& h) const {
@@ -84,16 +242,16 @@ bool Scene::intersect_past_cutouts(const Ray& ray, Hit& h) const {
     Ray r = ray;
     do {
         r.tmin = next_float_up(h.t);
-        if (!(r.tmin <= r.tmax) || !accel_->intersect(r, h)) return false;
-    } while (is_cutout(h.prim, h.u, h.v));
+        if (!(r.tmin <= r.tmax) || !intersect_triangles(r, h)) return false;
+    } while (is_cutout(h));
     return true;
 }
 
 bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     // The accelerator rejects NaN/Inf rays itself; spheres reject them through the discriminant.
     Hit h;
-    bool found = accel_->intersect(ray, h);
-    if (found && has_cutouts_ && is_cutout(h.prim, h.u, h.v)) found = intersect_past_cutouts(ray, h);
+    bool found = intersect_triangles(ray, h);
+    if (found && has_cutouts_ && is_cutout(h)) found = intersect_past_cutouts(ray, h);
     float tmax = found ? h.t : ray.tmax;
     int sphere_hit = -1;
     for (size_t i = 0; i < spheres.size(); ++i) {
@@ -122,16 +280,30 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
         hit.material = s.material;
         hit.light = s.light;
         hit.prim = uint32_t(triangle_count() + size_t(sphere_hit));
+        hit.instance = invalid_prim;
         hit.shading = Frame(n);
         return true;
     }
     if (!found) return false;
-    const uint32_t* idx = &indices[size_t(h.prim) * 3];
-    const Vec3f &p0 = positions[idx[0]], &p1 = positions[idx[1]], &p2 = positions[idx[2]];
+    const HitTriangle tri = hit_triangle(h);
+    const Vec3f &p0 = tri.p[0], &p1 = tri.p[1], &p2 = tri.p[2];
     float b0 = 1 - h.u - h.v, b1 = h.u, b2 = h.v;
     hit.t = h.t;
-    hit.p = b0 * p0 + b1 * p1 + b2 * p2;
-    hit.p_error = gamma_bound(7) * (abs(b0 * p0) + abs(b1 * p1) + abs(b2 * p2));
+    if (h.instance == invalid_prim) {
+        hit.p = b0 * p0 + b1 * p1 + b2 * p2;
+        hit.p_error = gamma_bound(7) * (abs(b0 * p0) + abs(b1 * p1) + abs(b2 * p2));
+    } else {
+        // pbrt-v4's way: the point in object space with its bound, then through the transform
+        // with the transform's rounding added (Transform::operator()(Point3fi)).
+        const MeshInstance& in = instances[h.instance];
+        const MeshPrototype& proto = prototypes[in.prototype];
+        const uint32_t* idx = &proto.indices[size_t(h.prim) * 3];
+        const Vec3f &q0 = proto.positions[idx[0]], &q1 = proto.positions[idx[1]], &q2 = proto.positions[idx[2]];
+        const Vec3f q = b0 * q0 + b1 * q1 + b2 * q2;
+        const Vec3f q_error = gamma_bound(7) * (abs(b0 * q0) + abs(b1 * q1) + abs(b2 * q2));
+        hit.p = in.object_to_world.point(q);
+        hit.p_error = transformed_point_error(in.object_to_world, q, q_error);
+    }
     // The normal in double: for a 1e-12-sized triangle the cross product is 1e-24, and its squared
     // length underflows in float (the spawned rays then leave along a wrong normal).
     const double e1x = double(p1.x) - p0.x, e1y = double(p1.y) - p0.y, e1z = double(p1.z) - p0.z;
@@ -139,32 +311,34 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     const double nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
     const double ng_len = std::sqrt(nx * nx + ny * ny + nz * nz);
     hit.ng = ng_len > 0 ? Vec3f(float(nx / ng_len), float(ny / ng_len), float(nz / ng_len)) : Vec3f(0, 0, 1);
+    if (h.instance != invalid_prim && instances[h.instance].flip_winding) hit.ng = -hit.ng;
     Vec3f ns = hit.ng;
-    if (has_vertex_normals_) {
-        Vec3f n = b0 * normals[idx[0]] + b1 * normals[idx[1]] + b2 * normals[idx[2]];
+    if (tri.has_normals) {
+        Vec3f n = b0 * tri.n[0] + b1 * tri.n[1] + b2 * tri.n[2];
         float n_len2 = length_squared(n);
         if (n_len2 > 1e-12f && std::isfinite(n_len2)) {
             n = n / std::sqrt(n_len2);
             ns = dot(n, hit.ng) < 0 ? -n : n;
         }
     }
-    hit.material = tri_material[h.prim];
+    hit.material = tri.material;
     // Texture coordinates only matter to textured materials.
     const uint8_t flags = material_flags_[hit.material];
-    hit.uv = flags & k_uses_uv ? b0 * uvs[idx[0]] + b1 * uvs[idx[1]] + b2 * uvs[idx[2]] : Vec2f(0, 0);
-    if (flags & k_perturbs_normal) ns = mapped_normal(materials[hit.material], idx, ns, hit.ng, hit.uv);
+    hit.uv = flags & k_uses_uv ? b0 * tri.uv[0] + b1 * tri.uv[1] + b2 * tri.uv[2] : Vec2f(0, 0);
+    if (flags & k_perturbs_normal) ns = mapped_normal(materials[hit.material], tri, ns, hit.ng, hit.uv);
     hit.ns = ns;
-    hit.light = tri_light[h.prim];
+    hit.light = tri.light;
     hit.prim = h.prim;
+    hit.instance = h.instance;
     hit.shading = Frame(ns);
     return true;
 }
 
-Vec3f Scene::mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& ns, const Vec3f& ng, Vec2f uv) const {
+Vec3f Scene::mapped_normal(const Material& m, const HitTriangle& tri, const Vec3f& ns, const Vec3f& ng, Vec2f uv) const {
     // dp/du and dp/dv of the triangle from its positions and uvs (solving dp = dpdu du + dpdv dv on
     // two edges); without a usable uv parametrisation there is no tangent frame to map in.
-    const Vec3f &p0 = positions[idx[0]], &p1 = positions[idx[1]], &p2 = positions[idx[2]];
-    const Vec2f d02 = uvs[idx[0]] - uvs[idx[2]], d12 = uvs[idx[1]] - uvs[idx[2]];
+    const Vec3f &p0 = tri.p[0], &p1 = tri.p[1], &p2 = tri.p[2];
+    const Vec2f d02 = tri.uv[0] - tri.uv[2], d12 = tri.uv[1] - tri.uv[2];
     const float det = d02.x * d12.y - d02.y * d12.x;
     if (!(std::abs(det) > 1e-12f)) return ns;
     const Vec3f e02 = p0 - p2, e12 = p1 - p2;
@@ -174,11 +348,11 @@ Vec3f Scene::mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& 
 }
 
 bool Scene::occluded(const Ray& ray) const {
-    if (accel_->occluded(ray)) {
+    if (occluded_triangles(ray)) {
         if (!has_cutouts_) return true;
         // Something is on the ray; walk its closest hits to see whether all of them are holes.
         Hit h;
-        if (accel_->intersect(ray, h) && (!is_cutout(h.prim, h.u, h.v) || intersect_past_cutouts(ray, h))) return true;
+        if (intersect_triangles(ray, h) && (!is_cutout(h) || intersect_past_cutouts(ray, h))) return true;
     }
     for (const auto& s : spheres) {
         float t;

@@ -1,5 +1,6 @@
 // The scene as integrators see it: all triangles merged into one indexed list behind one
-// accelerator, analytic spheres beside it, materials, lights and the camera. How to render it
+// accelerator, instanced meshes behind a second, two-level one (only when the scene has
+// instances), analytic spheres beside them, materials, lights and the camera. How to render it
 // (integrator, samples, film) is not part of it: see scene_file/render_settings.h.
 #pragma once
 #include <memory>
@@ -12,6 +13,7 @@
 #include "lights/light_sampler.h"
 #include "materials/material.h"
 #include "scene/camera.h"
+#include "scene/mesh_instance.h"
 
 namespace neumann {
 
@@ -32,7 +34,9 @@ struct SurfaceHit {
     Vec2f uv;           // texture coordinates; (0, 0) on untextured materials
     uint32_t material = 0;
     int32_t light = -1;  // emitter index or -1
-    uint32_t prim = invalid_prim;  // triangle index, or triangle_count + sphere index
+    uint32_t prim = invalid_prim;  // triangle index, or triangle_count + sphere index; instanced:
+                                   // the triangle's index in its prototype
+    uint32_t instance = invalid_prim;  // index into Scene::instances, or invalid_prim
     Frame shading;       // built from ns
 };
 
@@ -46,6 +50,10 @@ class Scene {
     std::vector<uint32_t> tri_material;
     std::vector<int32_t> tri_light;
     std::vector<Sphere> spheres;
+    // Instanced geometry (mesh_instance.h). Emitting meshes are never prototypes: lights sample
+    // world-space triangles, so scene readers flatten them into the arrays above.
+    std::vector<MeshPrototype> prototypes;
+    std::vector<MeshInstance> instances;
 
     std::vector<Material> materials;
     std::vector<Texture> textures;
@@ -60,9 +68,14 @@ class Scene {
     double accel_build_ms = 0;
 
     size_t triangle_count() const { return indices.size() / 3; }
-    /// Builds the accelerator and the light sampler; call once after filling the arrays.
+    /// Builds the accelerators and the light sampler; call once after filling the arrays. Prototypes
+    /// placed by a single instance are first flattened into the world arrays (nothing to share).
     void finalize(AccelKind accel_kind);
     const Accel* accel() const { return accel_.get(); }
+    /// The two-level structure over `instances`; null when the scene has none.
+    const Accel* instance_accel() const { return instance_accel_.get(); }
+    /// Appends instance i's triangles to the world arrays, transformed (the instance stays listed).
+    void flatten_instance(size_t i);
     Bounds3f bounds() const { return bounds_; }
 
     /// Closest hit with t in [ray.tmin, ray.tmax]; fills hit on success.
@@ -73,7 +86,9 @@ class Scene {
     Bsdf bsdf_at(const SurfaceHit& hit) const;
 
     /// Whether triangle prim at barycentrics (u, v) is a hole of its material's cut-out.
-    bool is_cutout(uint32_t prim, float u, float v) const;
+    bool is_cutout(uint32_t prim, float u, float v) const { return is_cutout(Hit{0, prim, u, v}); }
+    /// The same for an accelerator hit, instanced or not.
+    bool is_cutout(const Hit& h) const;
 
   private:
     // What each material needs at a hit, so that plain materials skip every texture branch.
@@ -81,13 +96,31 @@ class Scene {
     std::vector<uint8_t> material_flags_;  // per material, set by finalize
     bool has_cutouts_ = false;             // some triangle's material is a cut-out
 
-    /// Continues the accelerator's closest hit h, a hole, past every further hole; false when
-    /// nothing opaque is left on the ray.
+    /// The hit triangle's corners in world space, wherever it is stored.
+    struct HitTriangle {
+        Vec3f p[3];
+        Vec3f n[3];        // unit or zero vertex normals (valid when has_normals)
+        Vec2f uv[3];
+        bool has_normals = false;
+        uint32_t material = 0;
+        int32_t light = -1;
+    };
+    HitTriangle hit_triangle(const Hit& h) const;
+    uint32_t hit_material(const Hit& h) const;
+    Vec2f hit_uv(const Hit& h) const;
+
+    /// Closest and any hit over the triangles, world and instanced (no cut-out handling).
+    bool intersect_triangles(const Ray& ray, Hit& h) const;
+    bool occluded_triangles(const Ray& ray) const;
+    /// Continues the closest hit h, a hole, past every further hole; false when nothing opaque is
+    /// left on the ray.
     bool intersect_past_cutouts(const Ray& ray, Hit& h) const;
     /// The shading normal with the material's normal and bump maps applied (triangles only).
-    Vec3f mapped_normal(const Material& m, const uint32_t* idx, const Vec3f& ns, const Vec3f& ng, Vec2f uv) const;
+    Vec3f mapped_normal(const Material& m, const HitTriangle& tri, const Vec3f& ns, const Vec3f& ng, Vec2f uv) const;
 
     std::unique_ptr<Accel> accel_;
+    std::unique_ptr<Accel> instance_accel_;
+    std::vector<uint8_t> prototype_has_normals_;
     Bounds3f bounds_;
     bool has_vertex_normals_ = false;  // false: shading normals are the geometric ones
 };
