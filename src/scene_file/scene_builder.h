@@ -61,6 +61,13 @@ class SceneBuilder {
     void read_mesh(const Value& s, const std::string& path, const Transform& xf, std::optional<uint32_t> mat,
                    const Emission& emission);
     void read_shapes(const Value& v, const std::string& path);
+    /// One shape placed by parent (the identity, or an instance's transform when a prototype is
+    /// flattened); false when the triangle limit stops the scene.
+    bool read_shape(const Value& s, const std::string& path, const Transform& parent,
+                    std::optional<uint32_t> material_override, bool prototype = false);
+    /// "prototypes": named shapes placed only by "instance" shapes.
+    void read_prototypes(const Value& v, const std::string& path);
+    void read_instance(const Value& s, const std::string& path, const Transform& xf, std::optional<uint32_t> mat);
 
     // lights_reader.cpp
     void read_lights(const Value& v, const std::string& path);
@@ -72,6 +79,13 @@ class SceneBuilder {
     MaterialTable table_;
     uint32_t default_material_ = 0;
     std::map<std::string, int> texture_cache_;
+    struct Prototype {
+        const Value* shape;   // its JSON, read again at each instance when flattened
+        std::string path;
+        int32_t index;        // into Scene::prototypes; -1: flattened (emits, or a sphere)
+    };
+    std::map<std::string, Prototype> prototypes_;
+    size_t prototype_triangles_ = 0;
 };
 
 }  // namespace neumann

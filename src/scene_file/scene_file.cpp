@@ -26,9 +26,10 @@ void SceneBuilder::build(const Value& root) {
     if (const Value* v = root.find("film")) read_film(*v, "film");
     default_material_ = add_material("", Bsdf(Lambert{.albedo = Spectrum(0.5f)}), -1);
     if (const Value* v = root.find("materials")) read_materials(*v, "materials");
+    if (const Value* v = root.find("prototypes")) read_prototypes(*v, "prototypes");
     if (const Value* v = root.find("shapes")) read_shapes(*v, "shapes");
     if (const Value* v = root.find("lights")) read_lights(*v, "lights");
-    r_.check_keys(root, "", "the scene", {"camera", "integrator", "sampler", "film", "materials", "shapes", "lights"});
+    r_.check_keys(root, "", "the scene", {"camera", "integrator", "sampler", "film", "materials", "prototypes", "shapes", "lights"});
     // An environment counts as a light. The debug views (ao, normals, albedo) need none, and
     // after an error the scene is not rendered anyway.
     const std::string& integrator = settings_.integrator;

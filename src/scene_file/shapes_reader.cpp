@@ -56,6 +56,13 @@ TriangleMesh disk_mesh(int segments) {
     return m;
 }
 
+bool is_identity(const Mat4& m) {
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+            if (m.m[i][j] != (i == j ? 1.0f : 0.0f)) return false;
+    return true;
+}
+
 }  // namespace
 
 
@@ -170,19 +177,108 @@ void SceneBuilder::read_mesh(const Value& s, const std::string& path, const Tran
 
 void SceneBuilder::read_shapes(const Value& v, const std::string& path) {
     if (!v.is_array()) { r_.error(v, path, std::string("'shapes' must be an array, not ") + v.type_name()); return; }
+    for (size_t i = 0; i < v.array.size(); ++i)
+        if (!read_shape(v.array[i], index_path(path, i), Transform{}, std::nullopt)) return;
+}
+
+void SceneBuilder::read_prototypes(const Value& v, const std::string& path) {
+    if (!v.is_array()) { r_.error(v, path, std::string("'prototypes' must be an array, not ") + v.type_name()); return; }
     for (size_t i = 0; i < v.array.size(); ++i) {
         const Value& s = v.array[i];
-        std::string p = index_path(path, i);
-        if (!r_.expect_object(s, p, "a shape")) continue;
+        const std::string p = index_path(path, i);
+        if (!r_.expect_object(s, p, "a prototype")) continue;
+        auto name = r_.get_string(s, "name", p, true);
+        if (!name) continue;
+        if (prototypes_.count(*name)) {
+            r_.error(*s.find("name"), member_path(p, "name"), "prototype '" + *name + "' is defined twice");
+            continue;
+        }
+        // Read the shape as any other, into empty triangle arrays that become the prototype's
+        // object space; what emits (lights sample world-space triangles) or is analytic (spheres)
+        // is kept as JSON instead and read again, flattened, at each instance.
+        Prototype proto{&s, p, -1};
+        std::vector<Vec3f> positions, normals;
+        std::vector<Vec2f> uvs;
+        std::vector<uint32_t> indices, tri_material;
+        std::vector<int32_t> tri_light;
+        std::swap(positions, scene_.positions); std::swap(normals, scene_.normals); std::swap(uvs, scene_.uvs);
+        std::swap(indices, scene_.indices); std::swap(tri_material, scene_.tri_material); std::swap(tri_light, scene_.tri_light);
+        const size_t lights_before = scene_.lights.size(), spheres_before = scene_.spheres.size();
+        const size_t shapes_before = scene_.shape_count, emitting_before = scene_.emitting_shape_count;
+        read_shape(s, p, Transform{}, std::nullopt, /*prototype=*/true);
+        std::swap(positions, scene_.positions); std::swap(normals, scene_.normals); std::swap(uvs, scene_.uvs);
+        std::swap(indices, scene_.indices); std::swap(tri_material, scene_.tri_material); std::swap(tri_light, scene_.tri_light);
+        const bool flatten = scene_.lights.size() > lights_before || scene_.spheres.size() > spheres_before;
+        scene_.lights.resize(lights_before);
+        scene_.spheres.resize(spheres_before);
+        scene_.shape_count = shapes_before;
+        scene_.emitting_shape_count = emitting_before;
+        prototype_triangles_ += indices.size() / 3;
+        if (!flatten) {
+            MeshPrototype mp;
+            mp.name = *name;
+            mp.positions = std::move(positions);
+            mp.normals = std::move(normals);
+            mp.uvs = std::move(uvs);
+            mp.indices = std::move(indices);
+            mp.tri_material = std::move(tri_material);
+            proto.index = int32_t(scene_.prototypes.size());
+            scene_.prototypes.push_back(std::move(mp));
+        }
+        prototypes_.emplace(*name, proto);
+    }
+}
+
+void SceneBuilder::read_instance(const Value& s, const std::string& p, const Transform& xf, std::optional<uint32_t> mat) {
+    auto name = r_.get_string(s, "prototype", p, true);
+    if (!name) return;
+    const auto it = prototypes_.find(*name);
+    if (it == prototypes_.end()) {
+        std::vector<std::string> known;
+        for (const auto& [n, unused] : prototypes_) known.push_back(n);
+        const std::string near = closest_match(*name, known);
+        r_.error(*s.find("prototype"), member_path(p, "prototype"), "prototype '" + *name + "' is not defined" +
+                 (near.empty() ? " (defined: " + list_names(known) + ")" : "; did you mean '" + near + "'?"));
+        return;
+    }
+    const Prototype& proto = it->second;
+    if (proto.index < 0) {
+        // Emitting or analytic prototypes are read again at every placement (flattened).
+        read_shape(*proto.shape, proto.path, xf, mat);
+        return;
+    }
+    if (xf.matrix().inverse() == std::nullopt) {
+        r_.error(*s.find("transform"), member_path(p, "transform"), "an instance's transform must be invertible");
+        return;
+    }
+    scene_.instances.push_back({uint32_t(proto.index), xf, mat ? int32_t(*mat) : -1});
+    ++scene_.shape_count;
+    // One record each: a limit far above any real scene that still stops a runaway generator.
+    if (scene_.instances.size() > max_triangles_) r_.error(s, p, "more than " + std::to_string(max_triangles_) + " instances");
+}
+
+bool SceneBuilder::read_shape(const Value& s, const std::string& p, const Transform& parent,
+                              std::optional<uint32_t> material_override, bool prototype) {
+    {
+        if (!r_.expect_object(s, p, "a shape")) return true;
         auto type = r_.get_string(s, "type", p, true);
-        if (!type) continue;
+        if (!type) return true;
         const size_t lights_before = scene_.lights.size();
         auto mat = shape_material(s, p);
+        if (material_override) mat = material_override;
         Emission emission = read_emission(s, p);
-        Transform xf;
-        bool has_transform = false;
-        if (const Value* t = s.find("transform")) { xf = read_transform(r_, *t, member_path(p, "transform")); has_transform = true; }
+        Transform xf = parent;
+        bool has_transform = !is_identity(parent.matrix());
+        if (const Value* t = s.find("transform")) { xf = parent * read_transform(r_, *t, member_path(p, "transform")); has_transform = true; }
         std::vector<std::string> keys = {"type", "material", "emission", "two_sided", "transform"};
+        if (prototype) keys.push_back("name");
+        if (*type == "instance") {
+            if (prototype) { r_.error(*s.find("type"), member_path(p, "type"), "a prototype cannot be an instance"); return true; }
+            if (emission.present) r_.error(*s.find("emission"), member_path(p, "emission"), "an instance cannot emit; give its prototype the emission");
+            read_instance(s, p, xf, mat);
+            r_.check_keys(s, p, "an instance shape", {"type", "prototype", "material", "transform"});
+            return true;
+        }
         if (*type == "mesh") {
             read_mesh(s, p, xf, mat, emission);
             keys.insert(keys.end(), {"file", "smooth_normals", "bump_scale"});
@@ -208,10 +304,10 @@ void SceneBuilder::read_shapes(const Value& v, const std::string& path) {
         } else if (*type == "quad") {
             const Value* verts = s.find("vertices");
             std::string vp = member_path(p, "vertices");
-            if (!verts) { r_.error(s, p, "missing required key 'vertices' (4 points)"); continue; }
+            if (!verts) { r_.error(s, p, "missing required key 'vertices' (4 points)"); return true; }
             if (!verts->is_array() || verts->array.size() != 4) {
                 r_.error(*verts, vp, "a quad needs 'vertices': an array of 4 points");
-                continue;
+                return true;
             }
             Vec3f q[4];
             bool ok = true;
@@ -220,7 +316,7 @@ void SceneBuilder::read_shapes(const Value& v, const std::string& path) {
                 if (!pt) { ok = false; break; }
                 q[k] = *pt;
             }
-            if (!ok) continue;
+            if (!ok) return true;
             if (length_squared(cross(q[1] - q[0], q[2] - q[0])) == 0) r_.warning(*verts, vp, "quad is degenerate (zero area)");
             add_triangles(quad_mesh(q[0], q[1], q[2], q[3]), xf, mat.value_or(default_material_), emission);
             keys.push_back("vertices");
@@ -238,24 +334,25 @@ void SceneBuilder::read_shapes(const Value& v, const std::string& path) {
             add_triangles(make_utah_teapot(subdivisions), xf, mat.value_or(default_material_), emission);
             keys.push_back("subdivisions");
         } else {
-            std::vector<std::string> known = {"mesh", "sphere", "quad", "rectangle", "disk", "teapot"};
+            std::vector<std::string> known = {"mesh", "sphere", "quad", "rectangle", "disk", "teapot", "instance"};
             std::string near = closest_match(*type, known);
             r_.error(*s.find("type"), member_path(p, "type"), "unknown shape type '" + *type + "'" +
                      (near.empty() ? " (expected one of: " + list_names(known) + ")" : "; did you mean '" + near + "'?"));
-            continue;
+            return true;
         }
         r_.check_keys(s, p, "a " + *type + " shape", keys);
         ++scene_.shape_count;
         if (scene_.lights.size() > lights_before) ++scene_.emitting_shape_count;
         // A few bytes of JSON can ask for any number of subdivided teapots: stop at the limit
         // rather than at the machine's memory (and before 32-bit vertex indices wrap).
-        if (scene_.triangle_count() > max_triangles_ || scene_.positions.size() > max_triangles_ * 3) {
-            r_.error(s, p, "the scene has " + std::to_string(scene_.triangle_count()) +
+        if (scene_.triangle_count() + prototype_triangles_ > max_triangles_ || scene_.positions.size() > max_triangles_ * 3) {
+            r_.error(s, p, "the scene has " + std::to_string(scene_.triangle_count() + prototype_triangles_) +
                                " triangles after this shape, more than the limit of " +
                                std::to_string(max_triangles_));
-            return;
+            return false;
         }
     }
+    return true;
 }
 
 }  // namespace neumann

@@ -241,7 +241,13 @@ void Importer::finish(const SourceLoc& end) {
 }
 
 bool Importer::over_triangle_limit(const SourceLoc& at) {
-    return pbrt::over_triangle_limit(scene_, max_triangles_, over_limit_, at, diag_);
+    // Shapegroups' triangles are stored once each and count once.
+    if (scene_.triangle_count() + prototype_triangles_ > max_triangles_ && !over_limit_) {
+        diag_.error(at, "the scene has " + std::to_string(scene_.triangle_count() + prototype_triangles_) +
+                            " triangles after this shape, more than the limit of " + std::to_string(max_triangles_));
+        over_limit_ = true;
+    }
+    return over_limit_ || pbrt::over_triangle_limit(scene_, max_triangles_, over_limit_, at, diag_);
 }
 
 }  // namespace neumann::mitsuba

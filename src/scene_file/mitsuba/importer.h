@@ -71,6 +71,10 @@ class Importer {
 
     // importer_shapes.cpp
     void shape(const Element& e);
+    /// The prototype of a <shape type="shapegroup"> (built at its first use); -1 while it is
+    /// being built.
+    int32_t shape_group(const Element& group);
+    void instance(PropertyList& ps, const Transform& to_world);
     bool over_triangle_limit(const SourceLoc& at);
 
     // importer_emitters.cpp
@@ -98,6 +102,8 @@ class Importer {
     Diagnostics& diag_;
     size_t max_triangles_;
     bool over_limit_ = false;
+    std::map<const void*, int32_t> groups_;  // shapegroup element -> Scene::prototypes index
+    size_t prototype_triangles_ = 0;
     Substitution sub_;
     std::vector<std::unique_ptr<XmlDocument>> docs_;
     std::vector<std::string> open_files_;  // the include chain, for loops

@@ -114,9 +114,16 @@ void Importer::shape(const Element& e) {
         const Vec3f center = ps.get_vec3("center").value_or(Vec3f(0.0f));
         s.to_world = to_world * Transform::translate(center);
         s.reverse_orientation = flip_normals;  // an analytic sphere's normal points out under any transform
-    } else if (type == "serialized" || type == "shapegroup" || type == "instance") {
-        diag_.error(e.loc("type"), what + " is not supported" +
-                                       (type == "serialized" ? std::string(" (convert the mesh to .ply or .obj)") : std::string(" (instancing)")));
+    } else if (type == "shapegroup") {
+        shape_group(e);  // built here unless an instance already needed it
+        for (Property& p : ps.props) p.used = true;
+        for (auto& o : ps.objects) o.used = true;
+        return;
+    } else if (type == "instance") {
+        instance(ps, to_world);
+        return;
+    } else if (type == "serialized") {
+        diag_.error(e.loc("type"), what + " is not supported (convert the mesh to .ply or .obj)");
         return;
     } else if (type == "cylinder" || type == "bsplinecurve" || type == "linearcurve" || type == "sdfgrid") {
         for (Property& p : ps.props) p.used = true;
@@ -162,6 +169,80 @@ void Importer::shape(const Element& e) {
     pbrt::place_shape(scene_, s, s.to_world, light.present ? &light : nullptr, diag_);
     if (scene_.lights.size() > lights_before) ++scene_.emitting_shape_count;
     over_triangle_limit(e.loc());
+}
+
+int32_t Importer::shape_group(const Element& g) {
+    const void* key = g.node.internal_object();
+    if (auto it = groups_.find(key); it != groups_.end()) return it->second;
+    groups_[key] = -1;  // a group that (through refs) contains itself finds -1
+    // The group's shapes are read as any others, into empty arrays that become the prototype's
+    // object space; Mitsuba keeps the world-space winding, so instances do not flip it.
+    Scene scratch;
+    std::swap(scratch.positions, scene_.positions); std::swap(scratch.normals, scene_.normals);
+    std::swap(scratch.uvs, scene_.uvs); std::swap(scratch.indices, scene_.indices);
+    std::swap(scratch.tri_material, scene_.tri_material); std::swap(scratch.tri_light, scene_.tri_light);
+    const size_t lights_before = scene_.lights.size(), spheres_before = scene_.spheres.size();
+    const size_t shapes_before = scene_.shape_count, emitting_before = scene_.emitting_shape_count;
+    PropertyList ps(g, sub_);
+    for (PropertyList::Object& o : ps.objects) {
+        o.used = true;
+        auto child = deref(o.el, {"shape"});
+        if (!child) continue;
+        if (std::string(child->node.attribute("type").value()) == "shapegroup" ||
+            std::string(child->node.attribute("type").value()) == "instance") {
+            diag_.error(child->loc("type"), "a shapegroup cannot hold another shapegroup or an instance");
+            continue;
+        }
+        shape(*child);
+    }
+    ps.warn_unused("shape 'shapegroup'");
+    std::swap(scratch.positions, scene_.positions); std::swap(scratch.normals, scene_.normals);
+    std::swap(scratch.uvs, scene_.uvs); std::swap(scratch.indices, scene_.indices);
+    std::swap(scratch.tri_material, scene_.tri_material); std::swap(scratch.tri_light, scene_.tri_light);
+    if (scene_.lights.size() > lights_before || scene_.spheres.size() > spheres_before)
+        diag_.error(g.loc(), "a shapegroup may hold only meshes (no emitters and no spheres): instances of it would need "
+                             "their own lights");
+    scene_.lights.resize(lights_before);
+    scene_.spheres.resize(spheres_before);
+    scene_.shape_count = shapes_before;
+    scene_.emitting_shape_count = emitting_before;
+    MeshPrototype proto;
+    proto.name = g.has("id") ? g.node.attribute("id").value() : "";
+    proto.positions = std::move(scratch.positions);
+    proto.normals = std::move(scratch.normals);
+    proto.uvs = std::move(scratch.uvs);
+    proto.indices = std::move(scratch.indices);
+    proto.tri_material = std::move(scratch.tri_material);
+    prototype_triangles_ += proto.triangle_count();
+    const int32_t index = int32_t(scene_.prototypes.size());
+    scene_.prototypes.push_back(std::move(proto));
+    groups_[key] = index;
+    over_triangle_limit(g.loc());
+    return index;
+}
+
+void Importer::instance(PropertyList& ps, const Transform& to_world) {
+    std::optional<Element> group;
+    for (PropertyList::Object& o : ps.objects) {
+        o.used = true;
+        auto target = deref(o.el, {"shape"});
+        if (!target) return;  // reported
+        if (std::string(target->node.attribute("type").value()) != "shapegroup") {
+            diag_.error(o.el.loc(), std::string("an instance must name a shapegroup, not a shape of type '") +
+                                        target->node.attribute("type").value() + "'");
+            return;
+        }
+        if (group) { diag_.error(o.el.loc(), "an instance names one shapegroup; this is a second"); return; }
+        group = target;
+    }
+    ps.warn_unused("shape 'instance'");
+    if (!group) { diag_.error(ps.plugin.loc(), "an instance needs a <ref id=\"...\"/> to a shapegroup"); return; }
+    const int32_t proto = shape_group(*group);
+    if (proto < 0) { diag_.error(ps.plugin.loc(), "the shapegroup contains an instance of itself"); return; }
+    if (to_world.matrix().inverse() == std::nullopt) { diag_.error(ps.plugin.loc(), "an instance's to_world must be invertible"); return; }
+    if (scene_.prototypes[size_t(proto)].triangle_count() == 0) return;
+    scene_.instances.push_back({uint32_t(proto), to_world, -1, false});
+    ++scene_.shape_count;
 }
 
 }  // namespace neumann::mitsuba

@@ -1,6 +1,6 @@
 // pbrt-v4 directives: the loop over a file's tokens, the transform and attribute stacks, named
-// coordinate systems, Include/Import, and object instancing (flattened into the merged triangle
-// list: every instance is a copy of its object's triangles).
+// coordinate systems, Include/Import, and object instancing (an object becomes one prototype in
+// its own space, each ObjectInstance an instance of it: scene/mesh_instance.h).
 #include "scene_file/pbrt/importer.h"
 
 #include <cmath>
@@ -193,11 +193,32 @@ void Importer::object_instance(const std::string& name, const SourceLoc& at) {
         diag_.error(at, msg);
         return;
     }
-    // Copies of the object's triangles: the scene has one level of geometry.
-    for (const ShapeRecord& s : it->second.shapes) {
-        place_shape(s, gs_.ctm * s.to_world, nullptr);
-        if (over_triangle_limit(at)) return;
+    ObjectDef& obj = it->second;
+    if (obj.prototype < 0) {
+        // First use: the object's triangles once, in instance space, as a prototype; spheres stay
+        // analytic and are placed at every instance (Scene::finalize flattens single uses).
+        Scene scratch;
+        for (const ShapeRecord& s : obj.shapes)
+            if (!s.is_sphere) pbrt::place_shape(scratch, s, s.to_world, nullptr, diag_);
+        MeshPrototype proto;
+        proto.name = name;
+        proto.positions = std::move(scratch.positions);
+        proto.normals = std::move(scratch.normals);
+        proto.uvs = std::move(scratch.uvs);
+        proto.indices = std::move(scratch.indices);
+        proto.tri_material = std::move(scratch.tri_material);
+        prototype_triangles_ += proto.triangle_count();
+        obj.prototype = int32_t(scene_.prototypes.size());
+        scene_.prototypes.push_back(std::move(proto));
     }
+    for (const ShapeRecord& s : obj.shapes)
+        if (s.is_sphere) place_shape(s, gs_.ctm * s.to_world, nullptr);
+    // pbrt orients a mirrored copy by its transformed normals, which its flattening got by
+    // swapping the winding (place_shape); the instance keeps that orientation.
+    if (scene_.prototypes[size_t(obj.prototype)].triangle_count() > 0)
+        scene_.instances.push_back({uint32_t(obj.prototype), gs_.ctm, -1, gs_.ctm.swaps_handedness()});
+    if (scene_.instances.size() > max_triangles_) diag_.error(at, "more than " + std::to_string(max_triangles_) + " object instances");
+    over_triangle_limit(at);
 }
 
 bool Importer::directive(Tokenizer& tok, const Token& d) {

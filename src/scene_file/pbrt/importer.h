@@ -138,6 +138,7 @@ class Importer {
     struct ObjectDef {
         std::vector<ShapeRecord> shapes;
         SourceLoc loc;
+        int32_t prototype = -1;  // into Scene::prototypes once instanced
     };
     struct PendingMaterial {
         uint32_t index;
@@ -164,6 +165,7 @@ class Importer {
     std::vector<StackEntry> stack_;
     bool world_begun_ = false;
     bool over_limit_ = false;
+    size_t prototype_triangles_ = 0;  // triangles of instanced objects, stored once each
     std::map<std::string, Transform> named_coordinate_systems_;
     std::map<std::string, uint32_t> named_materials_;
     std::map<std::string, bool> named_interfaces_;

@@ -53,7 +53,12 @@ bool over_triangle_limit(const Scene& scene, size_t max_triangles, bool& reporte
 }
 
 bool Importer::over_triangle_limit(const SourceLoc& at) {
-    return pbrt::over_triangle_limit(scene_, max_triangles_, over_limit_, at, diag_);
+    if (scene_.triangle_count() + prototype_triangles_ > max_triangles_ && !over_limit_) {
+        diag_.error(at, "the scene has " + std::to_string(scene_.triangle_count() + prototype_triangles_) +
+                            " triangles after this shape, more than the limit of " + std::to_string(max_triangles_));
+        over_limit_ = true;
+    }
+    return over_limit_ || pbrt::over_triangle_limit(scene_, max_triangles_, over_limit_, at, diag_);
 }
 
 void Importer::place_shape(const ShapeRecord& s, const Transform& xf, const AreaLightDesc* light) {
