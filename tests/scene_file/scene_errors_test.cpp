@@ -173,7 +173,7 @@ TEST(SceneErrors, MissingCamera) {
 
 TEST(SceneErrors, UnknownShapeAndLightTypes) {
     EXPECT_EQ(errors_of(with_camera(R"("shapes": [{"type": "cube"}])")),
-              "s.json:3:21: error: unknown shape type 'cube' (expected one of: mesh, sphere, quad, rectangle, disk, teapot) (at shapes[0].type)\n");
+              "s.json:3:21: error: unknown shape type 'cube' (expected one of: mesh, sphere, quad, rectangle, disk, teapot, instance) (at shapes[0].type)\n");
     EXPECT_EQ(errors_of(with_camera(R"("lights": [{"type": "pointt", "position": [0,0,0], "intensity": 1}])")),
               "s.json:3:21: error: unknown light type 'pointt'; did you mean 'point'? (at lights[0].type)\n");
 }

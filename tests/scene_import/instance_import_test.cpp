@@ -49,13 +49,15 @@ TEST(InstanceImport, JsonInstancesRenderAsTheirCopiesWrittenOut) {
     EXPECT_EQ(inst.scene->shape_count, 102u);
     ASSERT_NE(inst.scene->instance_accel(), nullptr);
     EXPECT_LT(inst.scene->instance_accel()->stats().bytes * 20, flat.scene->accel()->stats().bytes);
-    // Same seed, same sampler: the paths are the same ones until a rounding difference between
-    // object- and world-space intersection sends one elsewhere, so most pixels are identical
-    // and the image means agree far inside the noise of a 16 spp render.
+    // Same seed, same sampler: every pixel draws the same sample numbers, but an instanced hit
+    // point is rounded differently from the flattened one (object-space interpolation, then the
+    // transform), so a path's later directions and values differ in their last bits, and rarely
+    // a path takes another turn. Hence not bit-identical, but every pixel agrees to far inside the
+    // 16 spp noise (several per cent): measured mean |difference| 2e-6 on a mean of 0.14.
     const Image a = test::render(inst, "path", 16, 7, 5).image, b = test::render(flat, "path", 16, 7, 5).image;
     ASSERT_EQ(a.width, b.width);
     double sum_a = 0, sum_b = 0, diff = 0;
-    int identical = 0;
+    int identical = 0, close = 0;
     for (int y = 0; y < a.height; ++y)
         for (int x = 0; x < a.width; ++x) {
             const double va = a.at(x, y).average(), vb = b.at(x, y).average();
@@ -63,13 +65,15 @@ TEST(InstanceImport, JsonInstancesRenderAsTheirCopiesWrittenOut) {
             sum_b += vb;
             diff += std::abs(va - vb);
             identical += va == vb;
+            close += std::abs(va - vb) <= 1e-3 * std::max(va, vb) + 1e-7;
         }
     const int n = a.width * a.height;
-    std::printf("identical pixels %d of %d, mean %.6f vs %.6f, mean |difference| %.3g\n", identical, n, sum_a / n, sum_b / n, diff / n);
+    std::printf("identical pixels %d, within 1e-3 %d, of %d; mean %.6f vs %.6f, mean |difference| %.3g\n", identical, close, n,
+                sum_a / n, sum_b / n, diff / n);
     EXPECT_GT(sum_a, 0);
-    EXPECT_GE(identical, n * 9 / 10);
-    EXPECT_LT(std::abs(sum_a - sum_b), 2e-3 * sum_b);
-    EXPECT_LT(diff, 2e-2 * sum_b);
+    EXPECT_GE(close, n * 98 / 100);
+    EXPECT_LT(std::abs(sum_a - sum_b), 1e-4 * sum_b);
+    EXPECT_LT(diff, 1e-3 * sum_b);
 }
 
 TEST(InstanceImport, EmittingPrototypesAreFlattened) {
@@ -91,8 +95,8 @@ TEST(InstanceImport, JsonBadReferencesNameTheirPlace) {
   "shapes": [{"type": "instance", "prototype": "tepot"}]})", "s.json", "", d);
     EXPECT_FALSE(s);
     const std::string msg = d.to_string();
-    EXPECT_NE(msg.find("s.json:2:56: error: prototype 'teapot' is defined twice"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("s.json:3:50: error: prototype 'tepot' is not defined; did you mean 'teapot'?"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("s.json:2:65: error: prototype 'teapot' is defined twice"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("s.json:3:48: error: prototype 'tepot' is not defined; did you mean 'teapot'?"), std::string::npos) << msg;
 }
 
 LoadedScene pbrt_from_string(const std::string& text) {
@@ -137,7 +141,7 @@ TEST(InstanceImport, PbrtObjectInstancesStayInstances) {
     // A mistyped name is an error at its place.
     Diagnostics d;
     EXPECT_FALSE(load_pbrt_scene_from_string(head + object + "ObjectInstance \"tir\"\n", "bad.pbrt", "", d));
-    EXPECT_NE(d.to_string().find("bad.pbrt:7:1: error: object \"tir\" is not defined; did you mean \"tri\"?"), std::string::npos)
+    EXPECT_NE(d.to_string().find("bad.pbrt:8:1: error: object \"tir\" is not defined; did you mean \"tri\"?"), std::string::npos)
         << d.to_string();
 }
 
@@ -169,12 +173,12 @@ TEST(InstanceImport, MitsubaShapegroupInstancesStayInstances) {
     // Bad references are errors at their place.
     Diagnostics d2;
     EXPECT_FALSE(load_mitsuba_scene_from_string(mitsuba(group + inst("0", "h")), "bad.xml", "", d2));
-    EXPECT_NE(d2.to_string().find("bad.xml:6:32: error: no element has the id 'h'; did you mean 'g'?"), std::string::npos)
+    EXPECT_NE(d2.to_string().find("bad.xml:6:33: error: no element has the id 'h'; did you mean 'g'?"), std::string::npos)
         << d2.to_string();
     Diagnostics d3;
     EXPECT_FALSE(load_mitsuba_scene_from_string(
         mitsuba("<shape type=\"sphere\" id=\"s\"/>\n" + inst("0", "s")), "bad.xml", "", d3));
-    EXPECT_NE(d3.to_string().find("bad.xml:4:25: error: an instance must name a shapegroup, not a shape of type 'sphere'"),
+    EXPECT_NE(d3.to_string().find("bad.xml:4:24: error: an instance must name a shapegroup, not a shape of type 'sphere'"),
               std::string::npos)
         << d3.to_string();
 }

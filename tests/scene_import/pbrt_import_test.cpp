@@ -100,7 +100,7 @@ TEST(PbrtImport, TransformsComposeInPbrtOrder) {
     EXPECT_FLOAT_EQ(sp[3].radius, 2);
 }
 
-TEST(PbrtImport, InstancesAreCopiesInTheRightPlaces) {
+TEST(PbrtImport, InstancesArePlacedInTheRightPlaces) {
     LoadedScene s = pbrt_from_string(
         "WorldBegin\nLightSource \"point\"\n"
         "ObjectBegin \"quad\"\n  Translate 0 1 0\n"
@@ -109,15 +109,25 @@ TEST(PbrtImport, InstancesAreCopiesInTheRightPlaces) {
         "AttributeBegin\n  Translate 2 0 0\n  ObjectInstance \"quad\"\nAttributeEnd\n"
         "AttributeBegin\n  Translate -2 0 0\n  Scale 2 2 2\n  ObjectInstance \"quad\"\nAttributeEnd\n");
     ASSERT_TRUE(s);
-    ASSERT_EQ(s.scene->triangle_count(), 4u);
-    Bounds3f first, second;
-    for (size_t t = 0; t < 4; ++t)
-        for (int k = 0; k < 3; ++k) (t < 2 ? first : second).extend(s.scene->positions[s.scene->indices[3 * t + size_t(k)]]);
+    // The object is stored once (in instance space, with the transform at its definition) and
+    // placed twice (docs/accel.md, "Instancing").
+    ASSERT_EQ(s.scene->prototypes.size(), 1u);
+    ASSERT_EQ(s.scene->instances.size(), 2u);
+    EXPECT_EQ(s.scene->triangle_count(), 0u);
+    Bounds3f placed[2];
+    for (size_t i = 0; i < 2; ++i) {
+        const MeshInstance& in = s.scene->instances[i];
+        for (const Vec3f& p : s.scene->prototypes[in.prototype].positions) placed[i].extend(in.object_to_world.point(p));
+    }
     // World = instance transform x the transform at the definition.
-    EXPECT_NEAR(length(first.lo - Vec3f(1.5f, 0.5f, 0)), 0, 1e-5f);
-    EXPECT_NEAR(length(first.hi - Vec3f(2.5f, 1.5f, 0)), 0, 1e-5f);
-    EXPECT_NEAR(length(second.lo - Vec3f(-3, 1, 0)), 0, 1e-5f);
-    EXPECT_NEAR(length(second.hi - Vec3f(-1, 3, 0)), 0, 1e-5f);
+    EXPECT_NEAR(length(placed[0].lo - Vec3f(1.5f, 0.5f, 0)), 0, 1e-5f);
+    EXPECT_NEAR(length(placed[0].hi - Vec3f(2.5f, 1.5f, 0)), 0, 1e-5f);
+    EXPECT_NEAR(length(placed[1].lo - Vec3f(-3, 1, 0)), 0, 1e-5f);
+    EXPECT_NEAR(length(placed[1].hi - Vec3f(-1, 3, 0)), 0, 1e-5f);
+    SurfaceHit h;
+    ASSERT_TRUE(s.scene->intersect(Ray{{-2, 2, 5}, {0, 0, -1}}, h));
+    EXPECT_EQ(h.instance, 1u);
+    EXPECT_NEAR(h.t, 5.0f, 1e-5f);
 }
 
 // A one-sided area light emits along pbrt's surface normal: ReverseOrientation and a mirroring
