@@ -179,11 +179,13 @@ Scene::HitTriangle Scene::hit_triangle(const Hit& h) const {
     HitTriangle tri;
     tri.material = hit_material(h);
     if (h.instance == invalid_prim) {
+        // Only what the hit will read: normals and uvs are further loads from the vertex arrays.
         const uint32_t* idx = &indices[size_t(h.prim) * 3];
+        const bool uses_uv = material_flags_[tri.material] & k_uses_uv;
         for (int k = 0; k < 3; ++k) {
             tri.p[k] = positions[idx[k]];
-            tri.n[k] = normals[idx[k]];
-            tri.uv[k] = uvs[idx[k]];
+            if (has_vertex_normals_) tri.n[k] = normals[idx[k]];
+            if (uses_uv) tri.uv[k] = uvs[idx[k]];
         }
         tri.has_normals = has_vertex_normals_;
         tri.light = tri_light[h.prim];
