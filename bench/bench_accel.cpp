@@ -1,15 +1,21 @@
 // Benchmark of the acceleration structures against each other and against Embree in the same
 // process: build time, memory, SAH cost and closest/any-hit throughput on primary, diffuse-bounce
-// and shadow rays, with every structure's hits checked against the first one listed.
+// and shadow rays, with every structure's hits checked against the first one listed. A BVH kernel
+// can be named (bvh:scalar, bvh:avx2, bvh:avx512) to compare the kernels in one process, and the
+// camera can be put inside the model (--eye, --look: Sponza's atrium).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include "accel/accel.h"
+#include "accel/cpu_features.h"
 #include "core/diagnostics.h"
 #include "geometry/uv_sphere.h"
 #include "core/parallel.h"
@@ -35,6 +41,7 @@ struct Options {
     int resolution = 1024;
     bool json = false;
     bool count = false;  // print the traversal counts summed over each ray set instead of timing
+    std::optional<Vec3f> eye, look;  // camera of the primary rays; default: outside, framing the box
     std::string rays_file, hits_out;
 };
 
@@ -43,8 +50,11 @@ struct Options {
     std::fprintf(stderr,
                  "usage: neumann-bench-accel --mesh FILE.obj|FILE.ply | --generate N\n"
                  "       [--accel bvh,bvh-sbvh,kdtree,embree,bruteforce] [--rays primary,diffuse,shadow]\n"
-                 "       [--threads N] [--repeat R] [--resolution W] [--json]\n"
-                 "       [--rays-file RAYS.bin --hits-out HITS.bin] [--count]\n");
+                 "       [--threads N] [--repeat R] [--resolution W] [--json] [--eye X,Y,Z [--look X,Y,Z]]\n"
+                 "       [--rays-file RAYS.bin --hits-out HITS.bin] [--count]\n"
+                 "  bvh:scalar, bvh:avx2, bvh:avx512 (also bvh-sbvh:...): that BVH kernel (NEU_ACCEL_SIMD)\n"
+                 "  --eye: primary rays start there (e.g. inside Sponza's atrium), looking at --look\n"
+                 "         (default: the centre of the bounding box)\n");
     std::exit(k_exit_usage);
 }
 
@@ -69,6 +79,26 @@ long parse_int(const std::string& flag, const std::string& v, long lo, long hi) 
     return x;
 }
 
+Vec3f parse_vec3(const std::string& flag, const std::string& v) {
+    Vec3f p;
+    char* end = nullptr;
+    const char* c = v.c_str();
+    for (int a = 0; a < 3; ++a) {
+        p[a] = std::strtof(c, &end);
+        if (end == c || !std::isfinite(p[a]) || *end != (a < 2 ? ',' : '\0'))
+            usage_error(flag + " expects three finite numbers X,Y,Z, got '" + v + "'");
+        c = end + 1;
+    }
+    return p;
+}
+
+/// "bvh:avx2" -> structure "bvh", kernel "avx2"; "embree" -> "embree", "".
+std::pair<std::string, std::string> split_kernel(const std::string& name) {
+    const size_t colon = name.find(':');
+    if (colon == std::string::npos) return {name, ""};
+    return {name.substr(0, colon), name.substr(colon + 1)};
+}
+
 Options parse_args(int argc, char** argv) {
     Options o;
     for (int i = 1; i < argc; ++i) {
@@ -88,6 +118,8 @@ Options parse_args(int argc, char** argv) {
         else if (a == "--count") o.count = true;
         else if (a == "--rays-file") o.rays_file = value();
         else if (a == "--hits-out") o.hits_out = value();
+        else if (a == "--eye") o.eye = parse_vec3(a, value());
+        else if (a == "--look") o.look = parse_vec3(a, value());
         else if (a == "--help" || a == "-h") usage_error("help requested");
         else usage_error("unknown argument '" + a + "'");
     }
@@ -95,11 +127,21 @@ Options parse_args(int argc, char** argv) {
     if (o.accels.empty()) usage_error("--accel needs at least one structure");
     for (const std::string& name : o.accels) {
         AccelKind k;
-        if (!parse_accel_kind(name, k)) usage_error("unknown structure '" + name + "' (bvh, bvh-sbvh, kdtree, embree, bruteforce)");
+        const auto [structure, kernel] = split_kernel(name);
+        if (!parse_accel_kind(structure, k)) usage_error("unknown structure '" + name + "' (bvh, bvh-sbvh, kdtree, embree, bruteforce)");
+        if (!kernel.empty()) {
+            if (k != AccelKind::Bvh && k != AccelKind::BvhSpatialSplits) usage_error("'" + name + "': only the BVHs name a kernel");
+            detail::SimdLevel want = detail::SimdLevel::Scalar;
+            if (kernel == "avx2") want = detail::SimdLevel::Avx2;
+            else if (kernel == "avx512") want = detail::SimdLevel::Avx512;
+            else if (kernel != "scalar") usage_error("'" + name + "': the kernels are scalar, avx2, avx512");
+            if (want > detail::cpu_simd_level()) usage_error("'" + name + "': this CPU does not run the " + kernel + " kernel");
+        }
     }
     for (const std::string& r : o.ray_sets)
         if (r != "primary" && r != "diffuse" && r != "shadow") usage_error("unknown ray set '" + r + "' (primary, diffuse, shadow)");
     if (!o.hits_out.empty() && o.rays_file.empty()) usage_error("--hits-out needs --rays-file");
+    if (o.look && !o.eye) usage_error("--look needs --eye");
     return o;
 }
 
@@ -115,12 +157,17 @@ TriangleMesh generated_mesh(long n) {
 // --- ray sets ---------------------------------------------------------------------------------
 
 /// Pinhole camera framing the bounding box: looks at the centre from the +z, slightly raised side
-/// (all shared models are Y-up), 45 degree vertical field of view, one ray per pixel centre.
-std::vector<Ray> primary_rays(const Bounds3f& b, int res) {
-    const Vec3f c = b.center();
+/// (all shared models are Y-up), 45 degree vertical field of view, one ray per pixel centre. With
+/// --eye it stands there instead, looking at --look (default: the centre).
+std::vector<Ray> primary_rays(const Bounds3f& b, int res, const Options& opt) {
+    const Vec3f c = opt.look ? *opt.look : b.center();
     const float radius = 0.5f * length(b.diagonal());
     const float fov = radians(45.0f), dist = radius / std::sin(fov / 2);
-    const Vec3f eye = c + normalize(Vec3f{0.35f, 0.3f, 1.0f}) * dist;
+    const Vec3f eye = opt.eye ? *opt.eye : c + normalize(Vec3f{0.35f, 0.3f, 1.0f}) * dist;
+    if (length_squared(c - eye) == 0 || length_squared(cross(c - eye, {0, 1, 0})) == 0) {
+        std::fprintf(stderr, "neumann-bench-accel: --eye must not be the point looked at nor straight above or below it\n");
+        std::exit(k_exit_usage);
+    }
     const Vec3f fwd = normalize(c - eye), right = normalize(cross(fwd, {0, 1, 0})), up = cross(right, fwd);
     const float h = std::tan(fov / 2);
     std::vector<Ray> rays(size_t(res) * size_t(res));
@@ -164,10 +211,10 @@ struct RaySets {
     std::vector<Ray> primary, diffuse, shadow;
 };
 
-RaySets make_ray_sets(const TriangleMesh& m, const Accel& reference, int res) {
+RaySets make_ray_sets(const TriangleMesh& m, const Accel& reference, int res, const Options& opt) {
     RaySets s;
     const Bounds3f b = reference.bounds();
-    s.primary = primary_rays(b, res);
+    s.primary = primary_rays(b, res, opt);
     std::vector<Hit> hits(s.primary.size());
     std::vector<uint8_t> hit_flag(s.primary.size());
     parallel_for(0, int64_t(s.primary.size()), [&](int64_t i) {
@@ -326,8 +373,14 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<Accel>> accels;
     for (const std::string& name : opt.accels) {
         AccelKind kind;
-        parse_accel_kind(name, kind);
+        const auto [structure, kernel] = split_kernel(name);
+        parse_accel_kind(structure, kind);
+        // The structures read NEU_ACCEL_SIMD when they are built.
+        const char* outer = std::getenv("NEU_ACCEL_SIMD");
+        const std::string saved = outer ? outer : "";
+        if (!kernel.empty()) setenv("NEU_ACCEL_SIMD", kernel.c_str(), 1);
         auto a = build_accel(kind, input);
+        if (outer) setenv("NEU_ACCEL_SIMD", saved.c_str(), 1); else unsetenv("NEU_ACCEL_SIMD");
         if (!a) {
             std::fprintf(stderr, "neumann-bench-accel: '%s' is not available in this build\n", name.c_str());
             return k_exit_usage;
@@ -341,7 +394,7 @@ int main(int argc, char** argv) {
     if (!file_rays.empty() || !opt.rays_file.empty()) {
         sets.push_back({"file", std::move(file_rays)});
     } else {
-        RaySets rs = make_ray_sets(mesh, *accels[0], opt.resolution);
+        RaySets rs = make_ray_sets(mesh, *accels[0], opt.resolution, opt);
         for (const std::string& r : opt.ray_sets) {
             if (r == "primary") sets.push_back({r, rs.primary});
             if (r == "diffuse") sets.push_back({r, rs.diffuse});

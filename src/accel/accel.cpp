@@ -1,6 +1,7 @@
 // Names of the structures and the one factory behind accel.h; also the run-time SIMD choice.
 #include "accel/accel.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include "accel/brute_force.h"
@@ -13,17 +14,33 @@ namespace neumann {
 namespace detail {
 std::unique_ptr<Accel> build_embree(const TriangleInput& input, const AccelOptions& options);
 
-SimdLevel simd_level() {
+SimdLevel cpu_simd_level() {
     SimdLevel best = SimdLevel::Scalar;
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
     if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) best = SimdLevel::Avx2;
+    // The AVX-512 kernels are compiled with F, VL, DQ and BW (src/CMakeLists.txt).
+    if (best == SimdLevel::Avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+        __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw"))
+        best = SimdLevel::Avx512;
 #endif
-    if (const char* cap = std::getenv("NEU_ACCEL_SIMD"); cap && std::strcmp(cap, "scalar") == 0) best = SimdLevel::Scalar;
     return best;
 }
 
-const char* simd_level_name(SimdLevel level) { return level == SimdLevel::Avx2 ? "avx2" : "scalar"; }
+SimdLevel simd_level() {
+    SimdLevel best = cpu_simd_level();
+    SimdLevel cap = k_default_simd_cap;
+    if (const char* env = std::getenv("NEU_ACCEL_SIMD"); env && *env) {
+        cap = SimdLevel::Avx512;
+        if (std::strcmp(env, "scalar") == 0) cap = SimdLevel::Scalar;
+        else if (std::strcmp(env, "avx2") == 0) cap = SimdLevel::Avx2;
+    }
+    return std::min(best, cap);
+}
+
+const char* simd_level_name(SimdLevel level) {
+    return level == SimdLevel::Avx512 ? "avx512" : level == SimdLevel::Avx2 ? "avx2" : "scalar";
+}
 }  // namespace detail
 
 namespace {

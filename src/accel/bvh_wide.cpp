@@ -94,11 +94,20 @@ class WideBvh final : public Accel {
         bvh_.nodes.shrink_to_fit();
         bvh_.blocks.shrink_to_fit();
         if (bvh_.depth * 7 + 8 > k_bvh8_stack) throw std::length_error("bvh8 deeper than the traversal stack");
-        const SimdLevel simd = simd_level();
-        intersect_ = simd == SimdLevel::Avx2 ? &bvh8_intersect_avx2 : &bvh8_intersect_scalar;
-        occluded_ = simd == SimdLevel::Avx2 ? &bvh8_occluded_avx2 : &bvh8_occluded_scalar;
-        intersect_counted_ = simd == SimdLevel::Avx2 ? &bvh8_intersect_avx2_counted : &bvh8_intersect_scalar_counted;
-        occluded_counted_ = simd == SimdLevel::Avx2 ? &bvh8_occluded_avx2_counted : &bvh8_occluded_scalar_counted;
+        switch (simd_level()) {
+            case SimdLevel::Avx512:
+                intersect_ = &bvh8_intersect_avx512, occluded_ = &bvh8_occluded_avx512;
+                intersect_counted_ = &bvh8_intersect_avx512_counted, occluded_counted_ = &bvh8_occluded_avx512_counted;
+                break;
+            case SimdLevel::Avx2:
+                intersect_ = &bvh8_intersect_avx2, occluded_ = &bvh8_occluded_avx2;
+                intersect_counted_ = &bvh8_intersect_avx2_counted, occluded_counted_ = &bvh8_occluded_avx2_counted;
+                break;
+            case SimdLevel::Scalar:
+                intersect_ = &bvh8_intersect_scalar, occluded_ = &bvh8_occluded_scalar;
+                intersect_counted_ = &bvh8_intersect_scalar_counted, occluded_counted_ = &bvh8_occluded_scalar_counted;
+                break;
+        }
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         stats_.node_count = bvh_.nodes.size() + stats_.leaf_count;
         stats_.bytes = bvh_.nodes.size() * sizeof(Bvh8Node) + bvh_.blocks.size() * sizeof(TriBlock8);

@@ -35,16 +35,20 @@ inline uint32_t bvh8_child_count(const Bvh8Node& n) {
     return k;
 }
 
-// Kernels (bvh_traverse_scalar.cpp, bvh_traverse_avx2.cpp).
+// Kernels (bvh_traverse_scalar.cpp, bvh_traverse_avx2.cpp, bvh_traverse_avx512.cpp).
 bool bvh8_intersect_scalar(const Bvh8& bvh, const Ray& ray, Hit& hit);
 bool bvh8_occluded_scalar(const Bvh8& bvh, const Ray& ray);
 bool bvh8_intersect_avx2(const Bvh8& bvh, const Ray& ray, Hit& hit);
 bool bvh8_occluded_avx2(const Bvh8& bvh, const Ray& ray);
+bool bvh8_intersect_avx512(const Bvh8& bvh, const Ray& ray, Hit& hit);
+bool bvh8_occluded_avx512(const Bvh8& bvh, const Ray& ray);
 // The same kernels counting what they do (traversal_counter.h).
 bool bvh8_intersect_scalar_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalCounts& counts);
 bool bvh8_occluded_scalar_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
 bool bvh8_intersect_avx2_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalCounts& counts);
 bool bvh8_occluded_avx2_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
+bool bvh8_intersect_avx512_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalCounts& counts);
+bool bvh8_occluded_avx512_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
 
 std::unique_ptr<Accel> build_wide_bvh(const TriangleInput& input, const AccelOptions& options, bool spatial_splits);
 

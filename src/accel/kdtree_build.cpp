@@ -311,7 +311,7 @@ class KdAccel final : public Accel {
             kd_.box_lo[a].shrink_to_fit();
             kd_.box_hi[a].shrink_to_fit();
         }
-        const bool avx2 = simd_level() == SimdLevel::Avx2;
+        const bool avx2 = simd_level() >= SimdLevel::Avx2;  // no AVX-512 kD-tree kernel
         intersect_ = avx2 ? &kd_intersect_avx2 : &kd_intersect_scalar;
         occluded_ = avx2 ? &kd_occluded_avx2 : &kd_occluded_scalar;
         intersect_counted_ = avx2 ? &kd_intersect_avx2_counted : &kd_intersect_scalar_counted;

@@ -39,9 +39,12 @@ inline uint32_t append_blocks(std::vector<TriBlock8>& blocks, const TriangleInpu
 }
 
 /// Scalar test of one block (the fallback kernel); same arithmetic as the AVX2 kernel, so both
-/// give identical t. Closest hit narrows tmax; any hit returns at the first lane that hits.
+/// give identical t. Closest hit narrows tmax; any hit returns at the first lane that hits. Like
+/// the SIMD kernels, all lanes are tested against the tmax the block was entered with and the
+/// first lane of the smallest t wins, so a tie between coincident triangles picks the same one.
 template <bool AnyHit>
 inline bool intersect_block_scalar(const TriBlock8& b, const RayShear& s, float tmin, float& tmax, Hit& hit) {
+    const float tmax_in = tmax;
     bool found = false;
     for (int lane = 0; lane < k_block_width; ++lane) {
         if (b.prim[lane] == invalid_prim) break;  // unused lanes are at the end
@@ -49,7 +52,7 @@ inline bool intersect_block_scalar(const TriBlock8& b, const RayShear& s, float 
         const Vec3f p1{b.p[1][0][lane], b.p[1][1][lane], b.p[1][2][lane]};
         const Vec3f p2{b.p[2][0][lane], b.p[2][1][lane], b.p[2][2][lane]};
         TriangleHit th;
-        if (intersect_triangle(s, p0, p1, p2, tmin, tmax, th)) {
+        if (intersect_triangle(s, p0, p1, p2, tmin, tmax_in, th) && (!found || th.t < tmax)) {
             if constexpr (AnyHit) return true;
             tmax = th.t;
             hit = {th.t, b.prim[lane], th.u, th.v};

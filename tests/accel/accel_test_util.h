@@ -1,6 +1,7 @@
 // The structures under test (each BVH kernel separately) and the comparison against the oracle.
 #pragma once
 #include <gtest/gtest.h>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ostream>
@@ -28,11 +29,14 @@ inline void PrintTo(const Subject& s, std::ostream* os) {
 inline std::string subject_name(const ::testing::TestParamInfo<Subject>& info) { return info.param.label; }
 
 inline std::vector<Subject> subjects(bool with_embree = true) {
+    // "bvh" is the default kernel; every kernel the CPU supports is also named on its own.
     std::vector<Subject> s = {{AccelKind::Bvh, "", "bvh"},
-                              {AccelKind::Bvh, "scalar", "bvh_scalar"},
-                              {AccelKind::BvhSpatialSplits, "", "sbvh"},
+                              {AccelKind::Bvh, "scalar", "bvh_scalar"}};
+    if (detail::cpu_simd_level() >= detail::SimdLevel::Avx2) s.push_back({AccelKind::Bvh, "avx2", "bvh_avx2"});
+    if (detail::cpu_simd_level() >= detail::SimdLevel::Avx512) s.push_back({AccelKind::Bvh, "avx512", "bvh_avx512"});
+    s.insert(s.end(), {{AccelKind::BvhSpatialSplits, "", "sbvh"},
                               {AccelKind::KdTree, "", "kdtree"},
-                              {AccelKind::KdTree, "scalar", "kdtree_scalar"}};
+                              {AccelKind::KdTree, "scalar", "kdtree_scalar"}});
 #if defined(NEU_HAVE_EMBREE)
     if (with_embree) s.push_back({AccelKind::Embree, "", "embree"});
 #endif
@@ -47,13 +51,15 @@ inline std::unique_ptr<Accel> build_subject(const Subject& s, const TriangleInpu
     auto a = build_accel(s.kind, in);
     // The kernel this build selected (the structures read the same level at each build): on a CPU
     // without AVX2 "bvh" and "kdtree" test the scalar kernel, and the output must say so.
-    const char* kernel = detail::simd_level_name(detail::simd_level());
+    detail::SimdLevel level = detail::simd_level();
+    if (s.kind == AccelKind::KdTree) level = std::min(level, detail::SimdLevel::Avx2);  // no AVX-512 kD-tree kernel
+    const char* kernel = detail::simd_level_name(level);
     if (outer) setenv("NEU_ACCEL_SIMD", saved.c_str(), 1); else unsetenv("NEU_ACCEL_SIMD");
     if (s.kind == AccelKind::Bvh || s.kind == AccelKind::BvhSpatialSplits || s.kind == AccelKind::KdTree) {
         static std::set<std::string> named;
         if (named.insert(s.label).second) {
             std::printf("subject %s: %s kernel%s\n", s.label, kernel,
-                        !*s.simd && std::string(kernel) != "avx2" ? " (no AVX2 on this CPU: the SIMD kernel is not tested)" : "");
+                        !*s.simd && std::string(kernel) == "scalar" ? " (no AVX2 on this CPU: the SIMD kernels are not tested)" : "");
             ::testing::Test::RecordProperty(std::string("kernel_") + s.label, kernel);
         }
     }
