@@ -1,11 +1,11 @@
 // AVX-512 traversal of the 8-wide BVH. The slab arithmetic, the visiting order and the triangle
 // test are those of the AVX2 kernel (bvh_kernel_avx2.h), so both return the same hits bit for bit;
 // what AVX-512 changes is the bookkeeping between the tests: the eight slab results land in a mask
-// register (AVX-512VL), `vpcompressd` writes the hit children and their entry distances straight
-// onto the stack in one step each, and the stack keeps nodes and distances in two arrays so the
-// compressed stores need no interleaving. The kernel is a template over a pack of counters
-// (traversal_counter.h), instantiated plain by bvh_traverse_avx512.cpp and counting by
-// bvh_traverse_counted_avx512.cpp.
+// register (AVX-512VL), `vpcompressd` packs the hit children and their entry distances into the
+// low lanes in one step each, stored onto the stack as whole vectors, and the stack keeps nodes and distances in two arrays so the
+// compressed stores need no interleaving. Leaves of two blocks are tested sixteen lanes wide. The
+// kernel is a template over a pack of counters (traversal_counter.h), instantiated plain by
+// bvh_traverse_avx512.cpp and counting by bvh_traverse_counted_avx512.cpp.
 #pragma once
 #include <immintrin.h>
 #include "accel/bvh_wide.h"
@@ -34,7 +34,9 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
     const __m256 scale8 = _mm256_set1_ps(k_tfar_scale);
     float tmax = ray.tmax;
     bool found = false;
-    // Room for one node's eight children past the top: the compressed stores write whole lanes.
+    // Room for one node's eight children past the top: the compressed children are stored as
+    // whole vectors (compress into a register, then a plain store: the memory form of vpcompressd
+    // is microcoded on AMD Zen 4, measured several times slower).
     alignas(32) int32_t stack_node[k_bvh8_stack + 8];
     alignas(32) float stack_t[k_bvh8_stack + 8];
     int sp = 0;
@@ -64,7 +66,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 // others in lane order.
                 cur = n.child[__builtin_ctz(mask)];
                 const __mmask8 rest = __mmask8(mask & (mask - 1));
-                _mm256_mask_compressstoreu_epi32(stack_node + sp, rest, children);
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_node + sp), _mm256_maskz_compress_epi32(rest, children));
                 sp += __builtin_popcount(rest);
                 continue;
             } else {
@@ -72,8 +74,8 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 // there in decreasing distance (a stable insertion sort, ties keep lane order as
                 // in the AVX2 kernel), and the nearest popped. Mostly two to four entries.
                 const int base = sp, k = __builtin_popcount(mask);
-                _mm256_mask_compressstoreu_epi32(stack_node + sp, mask, children);
-                _mm256_mask_compressstoreu_ps(stack_t + sp, mask, tn);
+                _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_node + sp), _mm256_maskz_compress_epi32(mask, children));
+                _mm256_storeu_ps(stack_t + sp, _mm256_maskz_compress_ps(mask, tn));
                 sp += k;
                 if (k == 2) {
                     if (stack_t[base] < stack_t[base + 1]) {
@@ -100,7 +102,18 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
         {
             const uint32_t first = bvh8_leaf_first(cur), blocks = bvh8_leaf_count(cur);
             (count.node(), ...);
-            for (uint32_t b = 0; b < blocks; ++b) {
+            // Closest hit: blocks two at a time, sixteen lanes wide, an odd last one eight wide.
+            // Any hit: one at a time, to stop after the first block that hits.
+            uint32_t b = 0;
+            for (; !AnyHit && b + 1 < blocks; b += 2) {
+                (count.block(bvh.blocks[first + b]), ...);
+                (count.block(bvh.blocks[first + b + 1]), ...);
+                if (intersect_pair_avx512<AnyHit>(bvh.blocks[first + b], bvh.blocks[first + b + 1], shear8, ray.tmin, tmax, hit)) {
+                    if constexpr (AnyHit) return true;
+                    found = true;
+                }
+            }
+            for (; b < blocks; ++b) {
                 (count.block(bvh.blocks[first + b]), ...);
                 if (intersect_block_avx512<AnyHit>(bvh.blocks[first + b], shear8, ray.tmin, tmax, hit)) {
                     if constexpr (AnyHit) return true;

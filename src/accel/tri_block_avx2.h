@@ -22,7 +22,7 @@ struct RayShear8 {
 };
 
 template <bool AnyHit>
-inline bool intersect_block_avx2(const TriBlock8& b, const RayShear8& r, float tmin, float& tmax, Hit& hit) {
+[[gnu::always_inline]] inline bool intersect_block_avx2(const TriBlock8& b, const RayShear8& r, float tmin, float& tmax, Hit& hit) {
     const int kx = r.s.kx, ky = r.s.ky, kz = r.s.kz;
     const __m256 az = _mm256_sub_ps(_mm256_load_ps(b.p[0][kz]), r.okz);
     const __m256 bz = _mm256_sub_ps(_mm256_load_ps(b.p[1][kz]), r.okz);

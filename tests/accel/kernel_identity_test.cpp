@@ -128,7 +128,8 @@ void expect_identical_kernels(const Mesh& m, uint64_t seed) {
             << m.name << ": scalar vs " << kernels[k].simd << ", first: " << first;
     }
     if (kernels.size() == 3) {
-        // The two SIMD kernels visit the nodes in the same order, so their counts agree exactly.
+        // The two SIMD kernels visit the nodes in the same order and test the same blocks, so
+        // their counts agree exactly.
         const Answers &a = answers[1], &b = answers[2];
         EXPECT_EQ(a.closest_counts.nodes, b.closest_counts.nodes) << m.name;
         EXPECT_EQ(a.closest_counts.boxes, b.closest_counts.boxes) << m.name;
