@@ -36,9 +36,11 @@ neu_add_test_folder(scene_import neu_integrators)
 if(TARGET test_app AND TARGET neumann)
   add_dependencies(test_app neumann)
 endif()
-# The cost view's test runs neumann-bench-accel --count on the rays of its image.
+# The cost view's test runs neumann-bench-accel --count on the rays of its image, the accel tests
+# its kernel names and --eye.
 if(TARGET test_integrators AND NEU_BUILD_BENCH)
   add_dependencies(test_integrators neumann-bench-accel)
+  add_dependencies(test_accel neumann-bench-accel)
 endif()
 
 # `cmake --install` puts a working neumann under the prefix's bin/ (README, "Building by hand").

@@ -3,9 +3,9 @@
 // what AVX-512 changes is the bookkeeping between the tests: the eight slab results land in a mask
 // register (AVX-512VL), `vpcompressd` packs the hit children and their entry distances into the
 // low lanes in one step each, stored onto the stack as whole vectors, and the stack keeps nodes and distances in two arrays so the
-// compressed stores need no interleaving. Leaves of two blocks are tested sixteen lanes wide. The
-// kernel is a template over a pack of counters (traversal_counter.h), instantiated plain by
-// bvh_traverse_avx512.cpp and counting by bvh_traverse_counted_avx512.cpp.
+// compressed stores need no interleaving. The kernel is a template over a pack of counters
+// (traversal_counter.h), instantiated plain by bvh_traverse_avx512.cpp and counting by
+// bvh_traverse_counted_avx512.cpp.
 #pragma once
 #include <immintrin.h>
 #include "accel/bvh_wide.h"
@@ -102,18 +102,10 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
         {
             const uint32_t first = bvh8_leaf_first(cur), blocks = bvh8_leaf_count(cur);
             (count.node(), ...);
-            // Closest hit: blocks two at a time, sixteen lanes wide, an odd last one eight wide.
-            // Any hit: one at a time, to stop after the first block that hits.
-            uint32_t b = 0;
-            for (; !AnyHit && b + 1 < blocks; b += 2) {
-                (count.block(bvh.blocks[first + b]), ...);
-                (count.block(bvh.blocks[first + b + 1]), ...);
-                if (intersect_pair_avx512<AnyHit>(bvh.blocks[first + b], bvh.blocks[first + b + 1], shear8, ray.tmin, tmax, hit)) {
-                    if constexpr (AnyHit) return true;
-                    found = true;
-                }
-            }
-            for (; b < blocks; ++b) {
+            // One block at a time: testing a leaf's two blocks sixteen lanes wide (two TriBlock8
+            // rows joined) measured slower on primary rays on Zen 4, whose 512-bit operations take
+            // two passes (docs/PERFORMANCE.md, "AVX-512 traversal kernel").
+            for (uint32_t b = 0; b < blocks; ++b) {
                 (count.block(bvh.blocks[first + b]), ...);
                 if (intersect_block_avx512<AnyHit>(bvh.blocks[first + b], shear8, ray.tmin, tmax, hit)) {
                     if constexpr (AnyHit) return true;

@@ -6,9 +6,10 @@ namespace neumann::detail {
 
 enum class SimdLevel { Scalar, Avx2, Avx512 };  // ordered: a cap keeps the lower of two
 
-/// The level used when NEU_ACCEL_SIMD is unset (docs/PERFORMANCE.md, "AVX-512 traversal"):
-/// AVX-512 only where it measured faster than AVX2.
-inline constexpr SimdLevel k_default_simd_cap = SimdLevel::Avx512;
+/// The level used when NEU_ACCEL_SIMD is unset: AVX2, since the AVX-512 BVH kernel measured no
+/// faster than the AVX2 one on this project's machine, an AMD Zen 4 (docs/PERFORMANCE.md,
+/// "AVX-512 traversal kernel"); NEU_ACCEL_SIMD=avx512 selects it.
+inline constexpr SimdLevel k_default_simd_cap = SimdLevel::Avx2;
 
 /// Best level this CPU supports, capped by NEU_ACCEL_SIMD (else k_default_simd_cap); read at each
 /// build.
