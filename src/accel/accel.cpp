@@ -29,11 +29,12 @@ SimdLevel cpu_simd_level() {
 
 SimdLevel simd_level() {
     SimdLevel best = cpu_simd_level();
+    // Any other value (unset, empty, misspelt) leaves the default: a typo must not switch kernels.
     SimdLevel cap = k_default_simd_cap;
-    if (const char* env = std::getenv("NEU_ACCEL_SIMD"); env && *env) {
-        cap = SimdLevel::Avx512;
+    if (const char* env = std::getenv("NEU_ACCEL_SIMD")) {
         if (std::strcmp(env, "scalar") == 0) cap = SimdLevel::Scalar;
         else if (std::strcmp(env, "avx2") == 0) cap = SimdLevel::Avx2;
+        else if (std::strcmp(env, "avx512") == 0) cap = SimdLevel::Avx512;
     }
     return std::min(best, cap);
 }

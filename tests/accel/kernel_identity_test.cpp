@@ -169,6 +169,8 @@ TEST(BvhKernelSelection, EnvironmentCapsTheLevel) {
     EXPECT_EQ(detail::simd_level(), std::min(detail::SimdLevel::Avx2, detail::cpu_simd_level()));
     setenv("NEU_ACCEL_SIMD", "avx512", 1);
     EXPECT_EQ(detail::simd_level(), detail::cpu_simd_level());  // a cap above the CPU is the CPU
+    setenv("NEU_ACCEL_SIMD", "avx9", 1);  // not a level: the default, not "no cap"
+    EXPECT_EQ(detail::simd_level(), std::min(detail::k_default_simd_cap, detail::cpu_simd_level()));
     unsetenv("NEU_ACCEL_SIMD");
     EXPECT_EQ(detail::simd_level(), std::min(detail::k_default_simd_cap, detail::cpu_simd_level()));
     EXPECT_STREQ(detail::simd_level_name(detail::SimdLevel::Avx512), "avx512");
