@@ -5,6 +5,7 @@ both renderers timed in the same run. Standard library only.
 Usage: bench/peer_smallvcm.py --smallvcm PATH [--build build] [--scenes sun,ceiling,point,background]
          [--algorithms pt=path,bpt=bdpt] [--iterations 16 | pt=32,bpt=8] [--threads 2] [--repeat 1]
          [--reference] [--ref-spp 1024 | path=512,bdpt=128] [--ref-dir DIR] [--keep DIR] [--merge-radius 0.0067]
+         [--path-rr-depth 1]
 
 Scenes are bench/scenes/smallvcm-NAME.json, each the equivalent of one `smallvcm -s K` scene (see
 bench/scenes/README.md). An algorithm pair ALG=INTEGRATOR runs `smallvcm -s K -a ALG -i N` and
@@ -31,6 +32,11 @@ finds, such as caustics from a point light, do not count as error) and adds the 
 eff = (relMSE x processor time) of SmallVCM over that of neumann: > 1 means neumann reaches a
 given error with less work. "eff trim" is the same without the worst 0.1 % of each image's pixels,
 so that one firefly does not decide it. The reference's own noise adds to both errors alike and pulls eff towards 1.
+SmallVCM's path tracer plays Russian roulette from the first bounce (survival probability: the
+largest reflectance component); `path` gets `--param rr_depth=1` (--path-rr-depth), whose
+throughput-based roulette then keeps the same expected path length on these scenes (the throughput
+is renormalised to a largest component of 1 at each survival), so that both trace the same
+estimator's paths. --path-rr-depth 3 is neumann's default.
 References are kept in --ref-dir (default: the image folder) and reused when they exist."""
 import argparse, json, os, re, shutil, subprocess, sys, tempfile, time
 
@@ -71,6 +77,7 @@ def run_smallvcm(exe, scene_id, alg, iterations, threads, preexec, out):
 # neumann's integrators that merge, and take SmallVCM's merging radius through --merge-radius.
 MERGING = ("vcm", "bpm", "sppm", "ppm")
 MERGE_RADIUS = None  # set from --merge-radius
+PATH_RR_DEPTH = None  # set from --path-rr-depth
 
 
 def run_neumann(exe, scene, integrator, spp, threads, preexec, out, seed=None):
@@ -79,6 +86,8 @@ def run_neumann(exe, scene, integrator, spp, threads, preexec, out, seed=None):
            "-o", out, "--stats", stats, "--quiet"]
     if MERGE_RADIUS is not None and integrator in MERGING:
         cmd += ["--param", f"radius={MERGE_RADIUS}"]
+    if PATH_RR_DEPTH is not None and integrator == "path":
+        cmd += ["--param", f"rr_depth={PATH_RR_DEPTH}"]
     if seed is not None:
         cmd += ["--seed", str(seed)]
     wall, cpu, _ = timed(cmd, None, preexec)
@@ -127,9 +136,13 @@ def main():
     ap.add_argument("--merge-radius", type=float, default=0.0067,
                     help="merging radius given to neumann's vcm, bpm, sppm and ppm: SmallVCM's default, 0.003 "
                          "times its scene radius (2.22 for these boxes); 0 = neumann's own default")
+    ap.add_argument("--path-rr-depth", type=int, default=1,
+                    help="rr_depth given to neumann's path: 1 (the default) starts Russian roulette at the first "
+                         "bounce as SmallVCM's pt does; 3 is neumann's own default")
     a = ap.parse_args()
-    global MERGE_RADIUS
+    global MERGE_RADIUS, PATH_RR_DEPTH
     MERGE_RADIUS = a.merge_radius if a.merge_radius > 0 else None
+    PATH_RR_DEPTH = a.path_rr_depth
 
     if not a.smallvcm or not (os.path.isfile(a.smallvcm) and os.access(a.smallvcm, os.X_OK)):
         sys.exit(f"SmallVCM binary not found ({a.smallvcm or 'no --smallvcm given'}): clone "
