@@ -108,62 +108,10 @@ std::string extra_stats_json(const std::vector<std::pair<std::string, double>>& 
     return out;
 }
 
-/// The parameters of the integrator that will run. A scene's integrator block is always checked
-/// against the declaration of its own "type" (a typo is an error whatever the command line says);
-/// its values are used only when that type runs, and ignored with a warning when --integrator
-/// picks another (as pbrt-v4 and Mitsuba use a block for its own type only). --param values come
-/// last and are checked against the integrator that runs.
-std::optional<ParamSet> integrator_params(const RenderSettings& s, const std::string& chosen, const IntegratorEntry& entry,
-                                          const std::vector<std::string>& cli, Diagnostics& diag) {
-    ParamSet params(entry.params());
-    if (const IntegratorEntry* own = find_integrator(s.integrator)) {
-        ParamSet scene_params(own->params());
-        apply_scene_params(own->params(), own->name, s.integrator_params, scene_params, diag);
-        if (own == &entry) params = scene_params;
-        else if (!s.integrator_params.empty())
-            diag.warning(s.integrator_loc, "the parameters of the '" + s.integrator + "' integrator are ignored: --integrator chose '" +
-                                               chosen + "'");
-    }
-    if (diag.has_errors()) return std::nullopt;
-    for (const std::string& p : cli) {
-        const size_t eq = p.find('=');
-        if (eq == std::string::npos || eq == 0) {
-            print_error("--param must look like NAME=VALUE, got '" + p + "'");
-            return std::nullopt;
-        }
-        const std::string name = p.substr(0, eq), text = p.substr(eq + 1);
-        const ParamSpec spec = entry.params();
-        const ParamDecl* decl = nullptr;
-        for (const ParamDecl& d : spec)
-            if (d.name == name) decl = &d;
-        if (!decl) {
-            print_error("--param " + p + ": " + unknown_param_message(spec, entry.name, name, "parameter"));
-            return std::nullopt;
-        }
-        ParamValue v;
-        std::string error;
-        if (!parse_param_text(*decl, text, v, error)) {
-            print_error("--param " + p + ": " + error);
-            return std::nullopt;
-        }
-        params.set(name, std::move(v));
-    }
-    return params;
-}
-
 /// The parameter values as NAME=VALUE, in the declaration's order.
 std::string describe_params(const ParamSpec& spec, const ParamSet& p) {
     std::string out;
-    for (const ParamDecl& d : spec) {
-        ParamValue v;
-        switch (d.type) {
-            case ParamType::Bool: v = p.get_bool(d.name); break;
-            case ParamType::Int: v = p.get_int(d.name); break;
-            case ParamType::Float: v = p.get_float(d.name); break;
-            case ParamType::String: v = p.get_string(d.name); break;
-        }
-        out += (out.empty() ? "" : ",") + d.name + "=" + format_param_value(v);
-    }
+    for (const auto& [name, v] : param_values(spec, p)) out += (out.empty() ? "" : ",") + name + "=" + format_param_value(v);
     return out;
 }
 
@@ -273,8 +221,10 @@ int run_render(const RenderArgs& args) {
         return 2;
     }
     Diagnostics param_diag;
-    std::optional<ParamSet> params = integrator_params(s, chosen, *entry, args.params, param_diag);
+    std::string param_error;
+    std::optional<ParamSet> params = integrator_params(s, chosen, *entry, args.params, param_diag, param_error);
     param_diag.print(stderr);
+    if (!param_error.empty()) print_error("--param " + param_error);
     if (!params) return 2;
     s.integrator = chosen;
 

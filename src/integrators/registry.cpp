@@ -90,6 +90,64 @@ std::vector<std::string> integrator_names() {
     return names;
 }
 
+bool apply_param_override(const IntegratorEntry& entry, const std::string& p, ParamSet& params, std::string& error) {
+    const size_t eq = p.find('=');
+    if (eq == std::string::npos || eq == 0) {
+        error = "must look like NAME=VALUE, got '" + p + "'";
+        return false;
+    }
+    const std::string name = p.substr(0, eq), text = p.substr(eq + 1);
+    const ParamSpec spec = entry.params();
+    const ParamDecl* decl = nullptr;
+    for (const ParamDecl& d : spec)
+        if (d.name == name) decl = &d;
+    if (!decl) {
+        error = p + ": " + unknown_param_message(spec, entry.name, name, "parameter");
+        return false;
+    }
+    ParamValue v;
+    std::string why;
+    if (!parse_param_text(*decl, text, v, why)) {
+        error = p + ": " + why;
+        return false;
+    }
+    params.set(name, std::move(v));
+    return true;
+}
+
+std::optional<ParamSet> integrator_params(const RenderSettings& s, const std::string& chosen, const IntegratorEntry& entry,
+                                          const std::vector<std::string>& overrides, Diagnostics& diag,
+                                          std::string& error) {
+    ParamSet params(entry.params());
+    if (const IntegratorEntry* own = find_integrator(s.integrator)) {
+        ParamSet scene_params(own->params());
+        apply_scene_params(own->params(), own->name, s.integrator_params, scene_params, diag);
+        if (own == &entry) params = scene_params;
+        else if (!s.integrator_params.empty())
+            diag.warning(s.integrator_loc, "the parameters of the '" + s.integrator + "' integrator are ignored: --integrator chose '" +
+                                               chosen + "'");
+    }
+    if (diag.has_errors()) return std::nullopt;
+    for (const std::string& p : overrides)
+        if (!apply_param_override(entry, p, params, error)) return std::nullopt;
+    return params;
+}
+
+std::vector<std::pair<std::string, ParamValue>> param_values(const ParamSpec& spec, const ParamSet& p) {
+    std::vector<std::pair<std::string, ParamValue>> out;
+    for (const ParamDecl& d : spec) {
+        ParamValue v;
+        switch (d.type) {
+            case ParamType::Bool: v = p.get_bool(d.name); break;
+            case ParamType::Int: v = p.get_int(d.name); break;
+            case ParamType::Float: v = p.get_float(d.name); break;
+            case ParamType::String: v = p.get_string(d.name); break;
+        }
+        out.emplace_back(d.name, std::move(v));
+    }
+    return out;
+}
+
 std::string describe_integrators() {
     std::string out;
     for (const IntegratorEntry& e : integrator_table()) {

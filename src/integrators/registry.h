@@ -2,6 +2,7 @@
 // declares. A new algorithm adds one row here and declares its parameters in its own file.
 #pragma once
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 #include "integrators/integrator.h"
@@ -20,6 +21,26 @@ struct IntegratorEntry {
 const std::vector<IntegratorEntry>& integrator_table();
 /// The row with that name, or nullptr.
 const IntegratorEntry* find_integrator(const std::string& name);
+
+/// Applies one `--param NAME=VALUE` override, checked against entry's declaration (the same
+/// checks as a scene file's integrator block). On failure returns false and sets error to the
+/// message that follows "--param " ("NAME=VALUE: unknown parameter ..." or "must look like ...").
+bool apply_param_override(const IntegratorEntry& entry, const std::string& name_eq_value, ParamSet& params,
+                          std::string& error);
+
+/// The parameters of the integrator that will run. A scene's integrator block is always checked
+/// against the declaration of its own "type" (a typo is an error whatever the command line says);
+/// its values are used only when that type runs, and ignored with a warning when `chosen` is
+/// another (as pbrt-v4 and Mitsuba use a block for its own type only). The overrides
+/// (NAME=VALUE, as `--param` takes them) come last and are checked against the integrator that
+/// runs. Nothing when the block has errors (in diag, at their locations) or an override is bad
+/// (error, as apply_param_override words it).
+std::optional<ParamSet> integrator_params(const RenderSettings& s, const std::string& chosen, const IntegratorEntry& entry,
+                                          const std::vector<std::string>& overrides, Diagnostics& diag,
+                                          std::string& error);
+
+/// The value of every parameter of spec, in the declaration's order.
+std::vector<std::pair<std::string, ParamValue>> param_values(const ParamSpec& spec, const ParamSet& p);
 
 /// The parameter table `neumann info --integrators` prints.
 std::string describe_integrators();
