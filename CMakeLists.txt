@@ -14,6 +14,7 @@ option(NEU_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NEU_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(NEU_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NEUMANN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies ASan + UBSan)" OFF)
+option(NEU_BUILD_PYTHON "Build the neumann Python module into build/python/ when pybind11 and the Python headers are found" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -52,11 +53,14 @@ if(NEU_ENABLE_EMBREE)
   endif()
 endif()
 
+include(cmake/python.cmake)  # before src, which compiles the layers with -fPIC for the module
+
 add_subdirectory(src)
 if(NEU_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+add_subdirectory(python)
 if(NEU_BUILD_TESTS OR NEUMANN_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -6,7 +6,8 @@
 #                                  (NEU_SANITIZERS=0 skips that second pass); where
 #                                  ../shared/scenes exists, NEU_REQUIRE_SCENES=1 turns a
 #                                  test skipped for missing shared data into a failure; test
-#                                  also installs chromium, for the report test (NEU_REQUIRE_CHROMIUM=1)
+#                                  also installs chromium, for the report test (NEU_REQUIRE_CHROMIUM=1);
+#                                  the Python module's tests must run (NEU_REQUIRE_PYTHON=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,8 +17,9 @@ jobs="${NEU_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake ninja-build pkg-config libtbb-dev libopenexr-dev libstb-dev
           nlohmann-json3-dev libpugixml-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
-# The tests open the HTML report of `neumann compare` in headless Chromium.
-if [ "$mode" = test ]; then packages+=(chromium); fi
+# The tests open the HTML report of `neumann compare` in headless Chromium, and build and test the
+# Python module (python/).
+if [ "$mode" = test ]; then packages+=(chromium pybind11-dev python3-dev python3-numpy python3-pytest); fi
 . tools/install_missing.sh
 install_missing "${packages[@]}"
 
@@ -43,6 +45,9 @@ case "$mode" in
     fi
     # Chromium was installed above: the report test must run, not skip.
     export NEU_REQUIRE_CHROMIUM="${NEU_REQUIRE_CHROMIUM:-1}"
+    # pybind11-dev and python3-dev were installed above: python.pytest must run, not skip
+    # (the sanitizer build leaves the module out on purpose and still skips it).
+    export NEU_REQUIRE_PYTHON="${NEU_REQUIRE_PYTHON:-1}"
     echo "== running the test suite (shared test data required: ${NEU_REQUIRE_SCENES:-0})"
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
