@@ -1,6 +1,8 @@
 // The same seed gives a bit-identical image whatever the thread count, the split of the samples
 // into passes, and on every rerun, for every integrator, splats included (docs/TESTING.md); an
 // interrupted pass leaves no trace in the image.
+#include <sys/resource.h>
+
 #include <thread>
 
 #include "render_helpers.h"
@@ -81,6 +83,13 @@ TEST_P(EveryIntegrator, BitIdenticalForAnyThreadCountPassSplitAndRerun) {
 INSTANTIATE_TEST_SUITE_P(All, EveryIntegrator, ::testing::ValuesIn(integrator_names()),
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
+/// Processor time of this process so far (user + system, all threads).
+static double process_cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 // Ctrl-C in the middle of a pass: the render stops within a fraction of a second and its image is
 // exactly the one of the passes that had finished, as if it had been asked for that many samples.
 TEST(Cancellation, StopsInsideAPassAndDropsIt) {
@@ -105,16 +114,24 @@ TEST(Cancellation, StopsInsideAPassAndDropsIt) {
         opt.seed = 5;
         opt.max_depth = 5;
         opt.cancel = &cancel;
+        double cpu_at_cancel = 0;
         std::thread stopper([&] {
             std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+            cpu_at_cancel = process_cpu_seconds();
             cancel.store(true);
         });
         const auto t0 = std::chrono::steady_clock::now();
         RenderResult r = integ->render(*scene.scene, opt);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double cpu_after_cancel = process_cpu_seconds() - cpu_at_cancel;
         stopper.join();
         EXPECT_TRUE(r.cancelled) << name;
-        EXPECT_LT(s, 1.5 + 1.0) << name << ": Ctrl-C must be answered within about a second";
+        // "Within about a second" of work: at most a second of processor time per thread after the
+        // flag is set. Counted in processor time, not wall clock, so that a machine busy with other
+        // jobs (which stretches wall clock, not the work left) does not fail it; a pass finished
+        // before stopping (seconds per thread here) still does. The wall-clock bound catches a hang.
+        EXPECT_LT(cpu_after_cancel, 1.0 * thread_count()) << name << ": Ctrl-C must be answered within about a second";
+        EXPECT_LT(s, 1.5 + 10.0) << name;
         // The finished passes alone, rendered again without interruption, give the same bits.
         if (r.spp > 0) {
             opt.cancel = nullptr;
