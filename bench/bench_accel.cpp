@@ -24,6 +24,7 @@
 #include "math/warps.h"
 #include "scene/loaders/json.h"
 #include "scene/loaders/mesh_loader.h"
+#include "scene/ray_log.h"
 
 using namespace neumann;
 
@@ -232,27 +233,6 @@ RaySets make_ray_sets(const TriangleMesh& m, const Accel& reference, int res, co
         s.shadow.push_back({o, light - o, 0.0f, 1.0f - 1e-4f});
     }
     return s;
-}
-
-bool read_rays_file(const std::string& path, std::vector<Ray>& rays, std::string& err) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) { err = "cannot open rays file '" + path + "'"; return false; }
-    char magic[8];
-    uint64_t count = 0;
-    if (!f.read(magic, 8) || std::memcmp(magic, "NRAYS1\0\0", 8) != 0) { err = "'" + path + "' is not a NRAYS1 file (bad magic)"; return false; }
-    if (!f.read(reinterpret_cast<char*>(&count), 8)) { err = "'" + path + "': truncated header"; return false; }
-    f.seekg(0, std::ios::end);
-    const uint64_t size = uint64_t(f.tellg());
-    if (size < 16 || (size - 16) / 32 < count) { err = "'" + path + "': header says " + std::to_string(count) + " rays, file holds fewer"; return false; }
-    f.seekg(16);
-    std::vector<float> buf(size_t(count) * 8);
-    f.read(reinterpret_cast<char*>(buf.data()), std::streamsize(buf.size() * 4));
-    rays.resize(size_t(count));
-    for (size_t i = 0; i < rays.size(); ++i) {
-        const float* v = &buf[8 * i];
-        rays[i] = {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, v[6], v[7]};
-    }
-    return true;
 }
 
 // --- traversal counts ---------------------------------------------------------------------------

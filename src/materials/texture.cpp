@@ -40,18 +40,14 @@ Spectrum Texture::lookup(Vec2f uv) const {
     const TexelPair y = texel_pair(1 - wrap_unit(uv.y), image.height);
     const size_t r0 = size_t(y.i0) * size_t(image.width), r1 = size_t(y.i1) * size_t(image.width);
     const float fx = x.w1, fy = y.w1;
-    if (!packed.empty()) {
-        const float* pal = palette.data();
-        auto texel = [&](size_t i) {
-            const uint32_t p = packed[i];
-            return Spectrum(pal[p & 255u], pal[(p >> 8) & 255u], pal[(p >> 16) & 255u]);
-        };
-        return (1 - fy) * ((1 - fx) * texel(r0 + size_t(x.i0)) + fx * texel(r0 + size_t(x.i1))) +
-               fy * ((1 - fx) * texel(r1 + size_t(x.i0)) + fx * texel(r1 + size_t(x.i1)));
-    }
-    const Spectrum* row0 = &image.pixels[r0];
-    const Spectrum* row1 = &image.pixels[r1];
-    return (1 - fy) * ((1 - fx) * row0[x.i0] + fx * row0[x.i1]) + fy * ((1 - fx) * row1[x.i0] + fx * row1[x.i1]);
+    // The four texels around uv, from the palette indices or from the float image.
+    const size_t i00 = r0 + size_t(x.i0), i10 = r0 + size_t(x.i1), i01 = r1 + size_t(x.i0), i11 = r1 + size_t(x.i1);
+    auto texel = [&](size_t i) {
+        if (packed.empty()) return image.pixels[i];
+        const uint32_t p = packed[i];
+        return Spectrum(palette[p & 255u], palette[(p >> 8) & 255u], palette[(p >> 16) & 255u]);
+    };
+    return (1 - fy) * ((1 - fx) * texel(i00) + fx * texel(i10)) + fy * ((1 - fx) * texel(i01) + fx * texel(i11));
 }
 
 void Texture::compact() {
