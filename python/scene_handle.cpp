@@ -154,6 +154,8 @@ SceneHandle::Prepared SceneHandle::prepare() const {
     std::string error;
     const std::optional<ParamSet> params = integrator_params(loaded_.settings, integrator_, *entry, overrides_, diag, error);
     if (!params) throw ParamError(error.empty() ? diag.to_string() : error);
+    // The command line's refusal, for integrators that cannot connect to this camera.
+    if (const std::string why = camera_support_error(integrator_, loaded_.scene->camera); !why.empty()) throw ParamError(why);
     Prepared p;
     p.integrator = entry->make(*params);
     p.options = render_options(loaded_.settings);

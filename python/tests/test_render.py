@@ -240,3 +240,14 @@ def test_statistics(furnace):
     assert st["seconds"] > 0 and st["samples_per_second"] > 0 and st["threads"] >= 1
     assert st["invalid_samples"] == 0 and st["cancelled"] is False
     assert st["accel"] == "bvh"
+
+
+def test_integrators_that_connect_to_the_camera_refuse_an_orthographic_one():
+    d = furnace_dict(resolution=(16, 16), spp=1)
+    d["camera"].update({"type": "orthographic", "extent": 3})
+    d["camera"].pop("fov")
+    s = neumann.from_dict(d)
+    assert s.render().image.mean() > 0  # path renders it
+    s.integrator = "bdpt"
+    with pytest.raises(neumann.ParamError, match="orthographic"):
+        s.render()
