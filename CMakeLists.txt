@@ -48,6 +48,15 @@ endif()
 # The glTF importer (src/scene_file/gltf/) uses Debian's libtinygltf-dev, a shared library with
 # its CMake package (so no TINYGLTF_IMPLEMENTATION here; README.Debian).
 find_package(TinyGLTF REQUIRED)
+# The live preview (src/preview/, `neumann render --serve`) serves HTTP with Debian's
+# libcpp-httplib-dev, a shared library found through pkg-config; without it --serve is refused.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
+endif()
+if(NOT HTTPLIB_FOUND)
+  message(STATUS "cpp-httplib not found: neumann render --serve (the live preview) is left out")
+endif()
 if(NEU_ENABLE_EMBREE)
   find_package(embree 3 QUIET)
   if(NOT embree_FOUND)

@@ -55,6 +55,9 @@ neu_layer(neu_scene_file DIRS scene_file scene_file/pbrt scene_file/mitsuba scen
 # tiny_gltf.h includes <stb_image.h>, which Debian's libstb-dev puts in /usr/include/stb.
 target_include_directories(neu_scene_file SYSTEM PRIVATE /usr/include/stb)
 neu_layer(neu_integrators DIRS integrators integrators/photon integrators/vcm integrators/many_lights integrators/mlt DEPS neu_scene_file neu_range_search)
+if(HTTPLIB_FOUND)
+  neu_layer(neu_preview DIRS preview DEPS neu_film PRIVATE_DEPS PkgConfig::HTTPLIB)
+endif()
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.
 file(GLOB NEU_AVX2_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_avx2.cpp)
@@ -66,6 +69,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   file(GLOB NEU_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
   add_executable(neumann ${NEU_APP_SOURCES})
   target_link_libraries(neumann PRIVATE neu_integrators neumann_warnings CLI11::CLI11)
+  if(TARGET neu_preview)
+    target_link_libraries(neumann PRIVATE neu_preview)
+    target_compile_definitions(neumann PRIVATE NEU_HAVE_PREVIEW=1)
+  endif()
   set_target_properties(neumann PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   # `cmake --install build` puts the renderer on the PATH (default prefix /usr/local).
   include(GNUInstallDirs)

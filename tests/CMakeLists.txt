@@ -33,8 +33,15 @@ neu_add_test_folder(integrators neu_integrators)
 neu_add_test_folder(app neu_integrators)
 # The pbrt-v4 and Mitsuba 3 importers live in neu_scene_file; their tests render, so they link the integrators.
 neu_add_test_folder(scene_import neu_integrators)
+if(TARGET neu_preview)  # the live preview's server, with cpp-httplib's client
+  neu_add_test_folder(preview neu_preview)
+  target_link_libraries(test_preview PRIVATE PkgConfig::HTTPLIB)
+endif()
 if(TARGET test_app AND TARGET neumann)
   add_dependencies(test_app neumann)
+endif()
+if(TARGET test_app AND TARGET neu_preview)  # the --serve tests run only where the preview is built
+  target_compile_definitions(test_app PRIVATE NEU_HAVE_PREVIEW=1)
 endif()
 # The cost view's test runs neumann-bench-accel --count on the rays of its image, the accel tests
 # its kernel names and --eye.
@@ -78,4 +85,14 @@ if(Python3_Interpreter_FOUND AND TARGET neumann)
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/app/report_in_chromium.py
                    $<TARGET_FILE:neumann> ${PROJECT_SOURCE_DIR}/scenes/cornell-box.json)
   set_tests_properties(app.ReportInChromium PROPERTIES LABELS app SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+# The live preview (render --serve) driven through ChromeDriver (tests/app/preview_in_chromium.py):
+# bad requests, the image updating, the stop button, and a negative control. Only in builds with
+# the preview (cpp-httplib found); skipped without chromium and chromedriver, unless
+# NEU_REQUIRE_CHROMIUM=1.
+if(Python3_Interpreter_FOUND AND TARGET neumann AND TARGET neu_preview)
+  add_test(NAME app.PreviewInChromium
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/app/preview_in_chromium.py
+                   $<TARGET_FILE:neumann> ${PROJECT_SOURCE_DIR}/scenes/cornell-box.json)
+  set_tests_properties(app.PreviewInChromium PROPERTIES LABELS app SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()

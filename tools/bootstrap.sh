@@ -16,10 +16,10 @@ build_dir="${NEU_BUILD_DIR:-build}"
 jobs="${NEU_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake ninja-build pkg-config libtbb-dev libopenexr-dev libstb-dev
-          nlohmann-json3-dev libpugixml-dev libtinygltf-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
-# The tests open the HTML report of `neumann compare` in headless Chromium, and build and test the
-# Python module (python/).
-if [ "$mode" = test ]; then packages+=(chromium pybind11-dev python3-dev python3-numpy python3-pytest); fi
+          nlohmann-json3-dev libpugixml-dev libtinygltf-dev libcpp-httplib-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
+# The tests open the HTML report of `neumann compare` and the live preview (through ChromeDriver)
+# in headless Chromium, and build and test the Python module (python/).
+if [ "$mode" = test ]; then packages+=(chromium chromium-driver pybind11-dev python3-dev python3-numpy python3-pytest); fi
 . tools/install_missing.sh
 install_missing "${packages[@]}"
 

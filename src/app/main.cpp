@@ -125,6 +125,11 @@ int run_command(int argc, char** argv) {
                        "(neumann-bench-accel --rays-file / --shadow-rays-file replays them)");
     render->add_option("--dump-rays-every", args.dump_rays_every, "With --dump-rays: keep about one ray in N (default 16)")
         ->check(CLI::Range(1, 1 << 30));
+    render->add_option("--serve", args.serve,
+                       "Live preview: serve a page at HOST:PORT (loopback only; port 0 picks a free one) with the "
+                       "converging image, progress, an exposure slider and a stop button");
+    render->add_flag("--serve-remote", args.serve_remote,
+                     "Let --serve listen on an address other machines can reach (they can watch and stop the render)");
     render->add_flag("--quiet,-q", args.quiet, "No progress bar or summary");
     bool fp_traps = false;
     render->add_flag("--fp-traps", fp_traps,

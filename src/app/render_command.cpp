@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "app/checkpoint_file.h"
+#include "app/live_preview.h"
 #include "app/progress_bar.h"
 #include "app/render_observers.h"
 #include "core/parallel.h"
@@ -342,10 +343,34 @@ int run_render(const RenderArgs& args) {
         print_error(io_error);
         return 2;
     }
-    opt.pass_finished = observers.hook();
+    LivePreview preview;
+    if (!preview.setup(args, {args.scene, integrator->name(), output, rendered.width(), rendered.height(),
+                              as_is ? 0.0f : s.exposure, as_is ? ToneCurve::None : s.tonemap, as_is},
+                       io_error)) {
+        print_error(io_error);
+        return 2;
+    }
+    // The URL even with --quiet: without it the preview cannot be used.
+    if (preview.active()) std::fprintf(stderr, "neumann: live preview at %s\n", preview.url().c_str());
+    opt.stop = preview.stop_flag();
+    const auto observed = observers.hook();
+    if (observed || preview.active())
+        opt.pass_finished = [&, observed](const RenderProgress& p, const std::function<Image()>& develop) {
+            // Developed at most once per pass, whoever asks first.
+            std::optional<Image> image;
+            const std::function<Image()> once = [&] {
+                if (!image) image = develop();
+                return *image;
+            };
+            if (observed) observed(p, once);
+            preview.pass_finished(p, once);
+        };
     ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
-    opt.progress = [&](const RenderProgress& p) { bar.update(p); };
+    opt.progress = [&](const RenderProgress& p) {
+        bar.update(p);
+        preview.progress(p, opt.spp);
+    };
 
     // At most 2^21 rays of each kind (64 MiB per file), those of smallest hash.
     std::optional<RayLog> ray_log;
@@ -375,11 +400,14 @@ int run_render(const RenderArgs& args) {
         return 130;
     }
     if (result.cancelled && !args.quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
+    const bool stopped = preview.stop_requested() && !result.cancelled;
+    if (stopped && !args.quiet) std::fprintf(stderr, "neumann: stopped from the live preview at %d spp\n", result.spp);
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
     const Image out_image = ext == ".png" && !as_is ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
     if (!result.layers.empty()) write_options.channels = &result.layers;
     if (!write_image(output, out_image, io_error, write_options)) { print_error(io_error); return 1; }
+    preview.finished(result.image, result.cancelled ? "interrupted" : stopped ? "stopped" : "finished");
 
     const CropWindow window = render_window(crop, full_w, full_h);
     double sps = result.seconds > 0 ? double(result.samples) / result.seconds : 0;
@@ -397,7 +425,8 @@ int run_render(const RenderArgs& args) {
             json::escape(output),
             extra_stats_json(result.extra_stats) +
                 (args.checkpoint ? fmt::format(",\n  \"checkpoints\": {},\n  \"checkpoint_seconds\": {:.6f}", checkpoints_written, checkpoint_s)
-                                 : std::string()));
+                                 : std::string()) +
+                (preview.active() ? fmt::format(",\n  \"stopped_from_preview\": {}", stopped ? "true" : "false") : std::string()));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
     if (!args.quiet) {

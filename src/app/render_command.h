@@ -24,6 +24,8 @@ struct RenderArgs {
     std::optional<double> partial_every_s;            // --write-partial-images SECONDS
     std::optional<std::string> dump_rays;             // PREFIX: PREFIX.closest.nrays, PREFIX.shadow.nrays
     int dump_rays_every = 16;                          // keep about one ray in this many
+    std::optional<std::string> serve;                 // HOST:PORT of the live preview
+    bool serve_remote = false;                        // let serve be a non-loopback address
     bool quiet = false;
     std::vector<std::string>* warnings = nullptr;  // if set, also given the warnings printed
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C

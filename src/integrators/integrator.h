@@ -62,6 +62,10 @@ struct RenderOptions {
     SamplerKind sampler = SamplerKind::Sobol;  // of the camera samples (and light subpaths)
     FilterKind filter = FilterKind::Box;       // pixel reconstruction filter
     const std::atomic<bool>* cancel = nullptr;   // checked per pixel; an interrupted pass is dropped
+    /// Checked between passes: once set, the render ends after the pass under way (never before
+    /// the first one has finished), keeping every finished pass; not a cancellation. The live
+    /// preview's stop button sets it.
+    const std::atomic<bool>* stop = nullptr;
     int max_pass_spp = 4096;      // largest pass; the image does not depend on it (tests vary it)
     std::function<void(const RenderProgress&)> progress;
     /// Called on the rendering thread after every finished pass (never for one dropped by Ctrl-C),
@@ -78,6 +82,11 @@ struct RenderOptions {
     /// is refused with RenderResult::error).
     const std::string* resume = nullptr;
 };
+
+/// True when options.stop asks the render to end now, with spp_done samples per pixel finished.
+inline bool stop_requested(const RenderOptions& o, int spp_done) {
+    return o.stop && spp_done > 0 && o.stop->load(std::memory_order_relaxed);
+}
 
 /// The options a scene file's settings ask for (integrator and its parameters aside); the app then
 /// applies the command line on top.

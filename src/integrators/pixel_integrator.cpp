@@ -119,7 +119,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     };
 
     for (;;) {
-        const int n = planner.next(spp_done, elapsed());
+        const int n = stop_requested(options, spp_done) ? 0 : planner.next(spp_done, elapsed());
         if (n == 0) break;
         if (cancelled()) { result.cancelled = true; break; }
         const int first = spp_done;

@@ -47,6 +47,26 @@ std::unique_ptr<MarkovChainIntegrator> make_chain(const std::string& name, int b
     return std::make_unique<PssmltIntegrator>(p);
 }
 
+// The live preview's stop button (RenderOptions::stop) in the chains' driver: set before the
+// render, one pass still finishes and is the image; the render is not a cancelled one.
+TEST(MltStop, StopFinishesThePassUnderWay) {
+    auto scene = closed_sphere();
+    ASSERT_TRUE(scene);
+    auto integ = make_chain("pssmlt", 2000);
+    RenderOptions opt = test::options_for(scene);
+    opt.spp = 64;
+    opt.max_depth = 3;
+    std::atomic<bool> stop{true};
+    opt.stop = &stop;
+    const RenderResult r = integ->render(*scene.scene, opt);
+    EXPECT_FALSE(r.cancelled);
+    EXPECT_GT(r.spp, 0);
+    EXPECT_LT(r.spp, 64);
+    double sum = 0;
+    for (const Spectrum& v : r.image.pixels) sum += v.r;
+    EXPECT_GT(sum, 0.0);  // the finished pass reached the image
+}
+
 TEST(MltClosedSphere, EveryMethodAndDepthGivesTheSeries) {
     auto scene = closed_sphere();
     ASSERT_TRUE(scene);

@@ -19,6 +19,7 @@ class RecordingIntegrator : public PixelIntegrator {
     mutable std::vector<int> samples_seen_in_pass;  // per begun pass: samples of pixel (0, 0)
     mutable bool sample_outside_pass = false;
     std::atomic<bool>* press_ctrl_c_in_pass_2 = nullptr;
+    std::atomic<bool>* press_stop_in_pass_2 = nullptr;  // the preview's stop button
 
   protected:
     void begin_pass(const Scene&, const RenderOptions&, const PassInfo& pass) const override {
@@ -37,6 +38,7 @@ class RecordingIntegrator : public PixelIntegrator {
             sample_outside_pass = true;
         if (x == 0 && y == 0) ++samples_seen_in_pass.back();
         if (press_ctrl_c_in_pass_2 && begun.size() == 2) press_ctrl_c_in_pass_2->store(true);
+        if (press_stop_in_pass_2 && begun.size() == 2) press_stop_in_pass_2->store(true);
         return Spectrum(1.0f);
     }
 };
@@ -113,4 +115,44 @@ TEST(PassHooks, PassFinishedSeesEveryPassAndTheFinalImage) {
         ASSERT_EQ(last.pixels.size(), r.image.pixels.size()) << name;
         for (size_t i = 0; i < last.pixels.size(); ++i) ASSERT_TRUE(last.pixels[i] == r.image.pixels[i]) << name << " pixel " << i;
     }
+}
+
+// RenderOptions::stop (the live preview's stop button): the pass under way finishes and reaches
+// the image, no further pass begins, and the render is not a cancelled one.
+TEST(PassHooks, StopEndsTheRenderAfterThePassUnderWay) {
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [8, 8]},
+      "shapes": [{"type": "sphere", "radius": 1, "emission": 1}]})");
+    ASSERT_TRUE(scene);
+    RecordingIntegrator integ;
+    std::atomic<bool> stop{false};
+    integ.press_stop_in_pass_2 = &stop;
+    RenderOptions opt = options_for(scene);
+    opt.spp = 64;
+    opt.max_pass_spp = 4;
+    opt.stop = &stop;
+    RenderResult r = integ.render(*scene.scene, opt);
+    EXPECT_FALSE(r.cancelled);
+    ASSERT_EQ(integ.begun.size(), 2u);
+    ASSERT_EQ(integ.ended.size(), 2u);
+    EXPECT_EQ(r.spp, integ.begun[0].samples + integ.begun[1].samples);
+    EXPECT_LT(r.spp, 64);
+    EXPECT_FLOAT_EQ(r.image.at(3, 3).r, 1.0f);  // the finished passes are the image
+}
+
+TEST(PassHooks, StopBeforeTheFirstPassStillFinishesOne) {
+    auto scene = scene_from_json(R"({
+      "camera": {"position": [0, 0, 3], "look_at": [0, 0, 0], "resolution": [8, 8]},
+      "shapes": [{"type": "sphere", "radius": 1, "emission": 1}]})");
+    ASSERT_TRUE(scene);
+    RecordingIntegrator integ;
+    std::atomic<bool> stop{true};
+    RenderOptions opt = options_for(scene);
+    opt.spp = 64;
+    opt.stop = &stop;
+    RenderResult r = integ.render(*scene.scene, opt);
+    EXPECT_FALSE(r.cancelled);
+    ASSERT_EQ(integ.ended.size(), 1u);
+    EXPECT_EQ(r.spp, integ.begun[0].samples);
+    EXPECT_GT(r.spp, 0);
 }

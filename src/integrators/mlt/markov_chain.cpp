@@ -334,7 +334,7 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     if (C == 0) spp_done = planner.unbounded() ? 1 : planner.target();  // nothing to see: a black image
     std::vector<std::vector<int64_t>> saved;
     while (C > 0) {
-        const int n = planner.next(spp_done, elapsed());
+        const int n = stop_requested(options, spp_done) ? 0 : planner.next(spp_done, elapsed());
         if (n == 0) break;
         if (cancelled()) { result.cancelled = true; break; }
         const auto pass_start = clock::now();
