@@ -344,6 +344,14 @@ PYBIND11_MODULE(neumann, m) {
         })
         .def("set_albedo", [](SceneHandle& h, const std::string& name, const py::handle& v) { h.set_albedo(name, to_spectrum(v)); },
              py::arg("material"), py::arg("albedo"), "a number or (r, g, b): diffuse, plastic and Phong (diffuse colour) materials")
+        .def("set_material", [](SceneHandle& h, const std::string& name, const py::dict& d) {
+                const std::string text = py::module_::import("json").attr("dumps")(d, py::arg("indent") = 1).cast<std::string>();
+                h.set_material(name, text);
+            },
+             py::arg("material"), py::arg("definition"),
+             "replaces the material's BSDF with a scene-file material object, e.g. {'type': 'plastic', "
+             "'albedo': [0.8, 0.1, 0.1], 'roughness': 0.2}; checked by the scene reader (SceneError with line:col)")
+        .def("material_type", &SceneHandle::material_type, py::arg("material"), "the kind of the material's BSDF")
         .def_property_readonly("triangles", [](const SceneHandle& h) { return h.scene().triangle_count(); })
         .def_property_readonly("spheres", [](const SceneHandle& h) { return h.scene().spheres.size(); })
         .def_property_readonly("lights", [](const SceneHandle& h) { return h.scene().lights.size(); })

@@ -148,6 +148,21 @@ void SceneHandle::set_albedo(const std::string& name, Spectrum a) {
     else if (auto* ph = std::get_if<Phong>(&b)) ph->kd = a;
 }
 
+void SceneHandle::set_material(const std::string& name, std::string_view json_text) {
+    check_not_rendering();
+    Material& m = material(name);  // unknown names: ParamError with "did you mean"
+    Diagnostics diag;
+    const std::optional<Bsdf> bsdf = read_material_text(json_text, "material " + name, diag);
+    if (!bsdf) {
+        std::string text = diag.to_string();
+        while (!text.empty() && text.back() == '\n') text.pop_back();
+        throw SceneError(text);
+    }
+    m.bsdf = *bsdf;
+}
+
+std::string SceneHandle::material_type(const std::string& name) const { return bsdf_kind(material(name).bsdf); }
+
 SceneHandle::Prepared SceneHandle::prepare() const {
     const IntegratorEntry* entry = find_integrator(integrator_);
     Diagnostics diag;

@@ -54,6 +54,12 @@ class SceneHandle {
     /// The diffuse albedo of a diffuse (Lambert) or plastic material, the diffuse colour of a Phong one.
     Spectrum albedo(const std::string& material) const;
     void set_albedo(const std::string& material, Spectrum albedo);
+    /// Replaces the material's BSDF with one written as the scene format's material object (JSON
+    /// text), read by the scene reader itself: its messages, with "material NAME:line:col", come
+    /// back as a SceneError. The material's texture maps (albedo, normal, bump, alpha) stay.
+    void set_material(const std::string& material, std::string_view json_text);
+    /// The kind of the material's BSDF ("diffuse", "plastic", "rough dielectric", ...).
+    std::string material_type(const std::string& material) const;
 
     /// The integrator made with its checked parameters and the options the settings ask for.
     struct Prepared {

@@ -251,3 +251,36 @@ def test_integrators_that_connect_to_the_camera_refuse_an_orthographic_one():
     s.integrator = "bdpt"
     with pytest.raises(neumann.ParamError, match="orthographic"):
         s.render()
+
+
+def test_set_material_changes_the_bsdf_type(furnace):
+    # A smooth conductor of reflectance r without Fresnel in radiance 1 reflects exactly r on the
+    # first bounce, then sees the environment: the sphere's pixels are r, the mean 1 - f (1 - r).
+    assert furnace.material_type("white") == "diffuse"
+    furnace.set_material("white", {"type": "conductor", "reflectance": [0.4, 0.4, 0.4]})
+    assert furnace.material_type("white") == "conductor"
+    img = furnace.render().image
+    centre = img[28:36, 28:36]
+    assert np.allclose(centre, 0.4, atol=1e-5), centre.min()  # a mirror: no noise at all
+    mean, tol = mean_and_tolerance(img)
+    expected = 1 - SPHERE_FRACTION * 0.6
+    assert abs(mean - expected) < tol, (mean, expected, tol)
+    # Back to diffuse with another albedo, through the same reader.
+    furnace.set_material("white", {"type": "diffuse", "albedo": 0.25})
+    assert furnace.albedo("white") == (0.25, 0.25, 0.25)
+    mean, tol = mean_and_tolerance(furnace.render().image)
+    assert abs(mean - (1 - SPHERE_FRACTION * 0.75)) < tol
+
+
+def test_set_material_errors_are_the_scene_readers(furnace):
+    with pytest.raises(neumann.SceneError, match=r"material white:\d+:\d+: error: unknown material type 'plastik'; did you mean 'plastic'"):
+        furnace.set_material("white", {"type": "plastik"})
+    with pytest.raises(neumann.SceneError, match=r"roughness"):
+        furnace.set_material("white", {"type": "plastic", "roughness": 2})
+    with pytest.raises(neumann.SceneError, match=r"unknown key 'albedoo'"):
+        furnace.set_material("white", {"type": "diffuse", "albedoo": 0.5})
+    with pytest.raises(neumann.SceneError, match=r"a texture cannot be set here"):
+        furnace.set_material("white", {"type": "diffuse", "albedo": {"texture": "x.png"}})
+    with pytest.raises(ValueError, match=r"unknown material 'whit'; did you mean 'white'"):
+        furnace.set_material("whit", {"type": "diffuse"})
+    assert furnace.material_type("white") == "diffuse"  # nothing changed by the refusals

@@ -22,6 +22,8 @@ class SceneBuilder {
 
     /// Reads the whole file into the scene and the settings; problems go to the reader's diagnostics.
     void build(const Value& root);
+    /// Reads one material object (read_material_text in scene_file.h).
+    std::optional<Bsdf> build_material(const Value& m);
 
   private:
     struct MaterialTable {

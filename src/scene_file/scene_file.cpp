@@ -39,6 +39,23 @@ void SceneBuilder::build(const Value& root) {
         r_.warning(root, "", "the scene has no lights and no emitting shapes; it will render black");
 }
 
+std::optional<Bsdf> SceneBuilder::build_material(const Value& m) {
+    // Checked before reading, which would load the texture.
+    if (m.is_object())
+        for (const char* key : {"albedo", "diffuse"})
+            if (const Value* v = m.find(key); v && v->is_object()) {
+                r_.error(*v, key, "a texture cannot be set here; change it in the scene file");
+                return std::nullopt;
+            }
+    auto read = read_material(m, "");
+    if (!read) return std::nullopt;
+    if (read->second >= 0) {
+        r_.error(m, "", "a texture cannot be set here; change it in the scene file");
+        return std::nullopt;
+    }
+    return read->first;
+}
+
 namespace {
 
 LoadedScene build_scene(const Value& root, const std::string& name, const std::string& base_dir, Diagnostics& diag,
@@ -62,6 +79,18 @@ LoadedScene load_scene_from_string(std::string_view text, const std::string& nam
     auto root = json::parse(text, name, diag);
     if (!root) return {};
     return build_scene(*root, name, base_dir, diag, options);
+}
+
+std::optional<Bsdf> read_material_text(std::string_view text, const std::string& name, Diagnostics& diag) {
+    auto root = json::parse(text, name, diag);
+    if (!root) return std::nullopt;
+    Scene scratch;  // where a texture would have gone
+    RenderSettings settings;
+    ValueReader reader(name, ".", diag);
+    SceneBuilder builder(reader, scratch, settings, 0);
+    const std::optional<Bsdf> bsdf = builder.build_material(*root);
+    if (diag.has_errors()) return std::nullopt;
+    return bsdf;
 }
 
 LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options) {

@@ -2,6 +2,7 @@
 // JSON-path diagnostics, load referenced meshes and images, and assemble a Scene and the render
 // settings the file asks for.
 #pragma once
+#include <optional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -38,5 +39,11 @@ LoadedScene load_scene(const std::string& path, Diagnostics& diag, const SceneLo
 /// Same from text in memory; base_dir resolves relative paths, name labels the messages.
 LoadedScene load_scene_from_string(std::string_view text, const std::string& name, const std::string& base_dir,
                                    Diagnostics& diag, const SceneLoadOptions& options = {});
+
+/// One material written as the scene format's material object (`{"type": "plastic", "albedo":
+/// [...], "roughness": 0.1}`), read with the scene reader's own checks and messages (name labels
+/// them). Materials whose colours are textures are refused: a texture belongs to a scene file.
+/// No BSDF when diag has errors.
+std::optional<Bsdf> read_material_text(std::string_view text, const std::string& name, Diagnostics& diag);
 
 }  // namespace neumann
