@@ -14,6 +14,7 @@ option(NEU_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NEU_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(NEU_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NEUMANN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies ASan + UBSan)" OFF)
+option(NEU_ENABLE_MPI "Build distributed rendering (mpirun -np N neumann render) when MPI is found" ON)
 option(NEU_BUILD_PYTHON "Build the neumann Python module into build/python/ when pybind11 and the Python headers are found" ON)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -53,6 +54,18 @@ if(NEU_ENABLE_EMBREE)
   if(NOT embree_FOUND)
     message(WARNING "Embree 3 not found: the embree backend and yardstick are disabled")
     set(NEU_ENABLE_EMBREE OFF)
+  endif()
+endif()
+
+# Distributed rendering (src/distributed/, docs/distributed.md): MPI's C interface, when found.
+set(NEU_HAVE_MPI OFF)
+if(NEU_ENABLE_MPI)
+  enable_language(C)  # FindMPI's C component compiles a C test program
+  find_package(MPI COMPONENTS C QUIET)
+  if(MPI_C_FOUND)
+    set(NEU_HAVE_MPI ON)
+  else()
+    message(STATUS "MPI not found: neumann is built without distributed rendering")
   endif()
 endif()
 

@@ -54,6 +54,10 @@ neu_layer(neu_scene_file DIRS scene_file scene_file/pbrt scene_file/mitsuba scen
           PRIVATE_DEPS pugixml::pugixml TinyGLTF::TinyGLTF)
 # tiny_gltf.h includes <stb_image.h>, which Debian's libstb-dev puts in /usr/include/stb.
 target_include_directories(neu_scene_file SYSTEM PRIVATE /usr/include/stb)
+if(NEU_HAVE_MPI)
+  # The MPI implementation of core/process_group.h; only the app links it.
+  neu_layer(neu_distributed DIRS distributed DEPS neu_core PRIVATE_DEPS MPI::MPI_C)
+endif()
 neu_layer(neu_integrators DIRS integrators integrators/photon integrators/vcm integrators/many_lights integrators/mlt DEPS neu_scene_file neu_range_search)
 
 # Per-ISA translation units (picked at run time); everything else targets baseline x86-64.
@@ -66,6 +70,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
   file(GLOB NEU_APP_SOURCES CONFIGURE_DEPENDS app/*.cpp)
   add_executable(neumann ${NEU_APP_SOURCES})
   target_link_libraries(neumann PRIVATE neu_integrators neumann_warnings CLI11::CLI11)
+  if(NEU_HAVE_MPI)
+    target_link_libraries(neumann PRIVATE neu_distributed)
+    target_compile_definitions(neumann PRIVATE NEU_HAVE_MPI=1)
+  endif()
   set_target_properties(neumann PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
   # `cmake --install build` puts the renderer on the PATH (default prefix /usr/local).
   include(GNUInstallDirs)

@@ -35,6 +35,12 @@ neu_add_test_folder(app neu_integrators)
 neu_add_test_folder(scene_import neu_integrators)
 if(TARGET test_app AND TARGET neumann)
   add_dependencies(test_app neumann)
+  # tests/app/mpi_render_test.cpp runs mpirun when there is one and neumann has MPI; it skips otherwise.
+  if(NEU_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(test_app PRIVATE NEU_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  else()
+    message(STATUS "Distributed rendering tests skipped: no MPI or no mpirun")
+  endif()
 endif()
 # The cost view's test runs neumann-bench-accel --count on the rays of its image, the accel tests
 # its kernel names and --eye.

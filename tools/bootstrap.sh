@@ -17,9 +17,9 @@ jobs="${NEU_JOBS:-$(nproc)}"
 
 packages=(build-essential cmake ninja-build pkg-config libtbb-dev libopenexr-dev libstb-dev
           nlohmann-json3-dev libpugixml-dev libtinygltf-dev libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libembree-dev python3)
-# The tests open the HTML report of `neumann compare` in headless Chromium, and build and test the
-# Python module (python/).
-if [ "$mode" = test ]; then packages+=(chromium pybind11-dev python3-dev python3-numpy python3-pytest); fi
+# The tests open the HTML report of `neumann compare` in headless Chromium, build and test the
+# Python module (python/) and render with `mpirun -np 2` (docs/distributed.md).
+if [ "$mode" = test ]; then packages+=(chromium pybind11-dev python3-dev python3-numpy python3-pytest libopenmpi-dev openmpi-bin); fi
 . tools/install_missing.sh
 install_missing "${packages[@]}"
 

@@ -27,7 +27,8 @@ LAYERS = {
     "neu_scene": (["scene"], ["neu_accel", "neu_materials", "neu_lights"]),
     "neu_scene_file": (["scene_file", "scene_file/pbrt", "scene_file/mitsuba", "scene_file/gltf"], ["neu_scene", "neu_io", "neu_samplers", "neu_film"]),
     "neu_integrators": (["integrators", "integrators/photon", "integrators/vcm", "integrators/many_lights", "integrators/mlt"], ["neu_scene_file", "neu_range_search"]),
-    "app": (["app"], ["neu_integrators"]),
+    "neu_distributed": (["distributed"], ["neu_core"]),
+    "app": (["app"], ["neu_integrators", "neu_distributed"]),
 }
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"', re.MULTILINE)

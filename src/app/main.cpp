@@ -3,17 +3,24 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
 #include <string>
 
 #include "app/compare_command.h"
 #include "app/fatal_error.h"
 #include "app/render_command.h"
 #include "core/fp_traps.h"
+#include "core/process_group.h"
+#ifdef NEU_HAVE_MPI
+#include "distributed/mpi_process_group.h"
+#endif
 
 namespace {
 
@@ -68,7 +75,15 @@ CLI::Validator positive_number(const std::string& what, const std::string& descr
         description);
 }
 
-int run_command(int argc, char** argv) {
+/// The number of processes mpirun (OpenMPI, or a PMI launcher) started this one among; 0 when it
+/// was not started by one. MPI is initialised only then, so the plain executable is unchanged.
+int launched_ranks() {
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+        if (const char* s = std::getenv(v)) return std::max(1, std::atoi(s));
+    return std::getenv("PMIX_RANK") ? 1 : 0;
+}
+
+int run_command(int argc, char** argv, const neumann::ProcessGroup* group) {
     using namespace neumann;
     // Installed first, so that Ctrl-C at any moment follows the rules of on_sigint.
     std::signal(SIGINT, on_sigint);
@@ -156,6 +171,7 @@ int run_command(int argc, char** argv) {
         if (!enable_fp_traps()) std::fprintf(stderr, "neumann: --fp-traps is not supported on this platform\n");
     }
     if (*render) {
+        args.group = group;
         args.cancel = &g_cancel;
         args.rendering = &g_rendering;
         return run_render(args);
@@ -172,11 +188,34 @@ int run_command(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    const int ranks = launched_ranks();
+#ifdef NEU_HAVE_MPI
+    std::unique_ptr<neumann::MpiProcessGroup> group;
+    if (ranks > 0) group = std::make_unique<neumann::MpiProcessGroup>(argc, argv);
+    const neumann::ProcessGroup* process_group = group.get();
+    // A process that fails while the others wait for it in a collective ends them all (no image
+    // is written); a successful one finalises MPI on the way out.
+    auto finish = [&](int code) {
+        if (code != 0 && group && group->size() > 1) {
+            std::fflush(stderr);
+            group->abort(code);
+        }
+        return code;
+    };
+#else
+    if (ranks > 1) {
+        std::fprintf(stderr, "neumann: error: started by mpirun with %d processes, but this neumann was built without MPI "
+                             "(docs/distributed.md)\n", ranks);
+        return 2;
+    }
+    const neumann::ProcessGroup* process_group = nullptr;
+    auto finish = [](int code) { return code; };
+#endif
     try {
-        return run_command(argc, argv);
+        return finish(run_command(argc, argv, process_group));
     } catch (...) {
         const neumann::FatalError f = neumann::describe_exception(std::current_exception());
         std::fprintf(stderr, "%s\n", f.message.c_str());
-        return f.exit_code;
+        return finish(f.exit_code);
     }
 }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "app/progress_bar.h"
 #include "app/render_observers.h"
 #include "core/parallel.h"
+#include "core/process_group.h"
 #include "core/read_file.h"
 #include "film/io/image_io.h"
 #include "film/tonemap.h"
@@ -120,6 +122,23 @@ std::string describe_params(const ParamSpec& spec, const ParamSet& p) {
 }  // namespace
 
 int run_render(const RenderArgs& args) {
+    // A distributed render (docs/distributed.md): every rank loads the scene and renders its
+    // share; rank 0 alone reports progress and writes files, the others print only errors.
+    const bool many = distributed(args.group), root = writes_results(args.group);
+    const bool quiet = args.quiet || !root;
+    if (many) {
+        const char* unsupported = args.checkpoint ? "--checkpoint" : args.resume ? "--resume"
+                                : args.partial_every_s ? "--write-partial-images" : args.reference ? "--reference"
+                                : args.error_log ? "--error-log" : args.dump_rays ? "--dump-rays" : nullptr;
+        if (unsupported) {
+            print_error(std::string(unsupported) + " is not supported by a distributed render (mpirun -np N with N > 1)");
+            return 2;
+        }
+    }
+    // Diagnostics of the scene: warnings from rank 0, errors from every rank.
+    auto print_diagnostics = [&](const Diagnostics& d) {
+        if (root || d.has_errors()) d.print(stderr);
+    };
     Diagnostics diag;
     SceneLoadOptions load;
     if (args.accel && !parse_accel_kind(*args.accel, load.accel)) {
@@ -178,24 +197,24 @@ int run_render(const RenderArgs& args) {
     // Alpha only when asked (Mitsuba always writes it): its first-hit ray per sample made the
     // path-traced Cornell box about 16 % slower.
     std::string io_error;
-    if (!output_from_scene && !check_writable(output, io_error)) { print_error(io_error); return 2; }
-    if (args.stats && !check_writable(*args.stats, io_error)) { print_error(io_error); return 2; }
+    if (root && !output_from_scene && !check_writable(output, io_error)) { print_error(io_error); return 2; }
+    if (root && args.stats && !check_writable(*args.stats, io_error)) { print_error(io_error); return 2; }
     set_thread_count(args.threads.value_or(0));
 
     using clock = std::chrono::steady_clock;
     const auto load_start = clock::now();
-    if (!args.quiet) std::fprintf(stderr, "neumann: loading %s\n", args.scene.c_str());
+    if (!quiet) std::fprintf(stderr, "neumann: loading %s\n", args.scene.c_str());
     LoadedScene loaded = load_scene(args.scene, diag, load);
-    diag.print(stderr);
+    print_diagnostics(diag);
     if (!loaded) return 2;
     Scene* scene = loaded.scene.get();
     const double load_s = std::chrono::duration<double>(clock::now() - load_start).count();
-    if (!args.quiet)
+    if (!quiet)
         std::fprintf(stderr, "neumann: loaded in %s: %zu triangles, %zu spheres, %zu lights; %s built in %s\n",
                      format_duration(load_s).c_str(), scene->triangle_count(), scene->spheres.size(), scene->lights.size(),
                      scene->accel() ? scene->accel()->name() : "no accelerator", format_duration(scene->accel_build_ms * 1e-3).c_str());
     const size_t skipped = scene->accel() ? scene->accel()->stats().skipped_triangles : 0;
-    if (skipped > 0)
+    if (skipped > 0 && root)
         std::fprintf(stderr, "%s: warning: %zu of %zu triangles are degenerate (zero area or out-of-range indices) and were skipped\n",
                      args.scene.c_str(), skipped, scene->triangle_count());
 
@@ -204,7 +223,7 @@ int run_render(const RenderArgs& args) {
         output = s.output;
         ext = lower_extension(output);
         if (args.aov && ext != ".exr") { print_error("--aov needs an .exr output, got '" + output + "' (the Film's filename; give -o)"); return 2; }
-        if (!check_writable(output, io_error)) { print_error(io_error); return 2; }
+        if (root && !check_writable(output, io_error)) { print_error(io_error); return 2; }
     }
     const std::string chosen = args.integrator.value_or(s.integrator);
     if (args.sampler) s.sampler = sampler_kind;
@@ -246,7 +265,7 @@ int run_render(const RenderArgs& args) {
     }
     std::string param_error;
     std::optional<ParamSet> params = integrator_params(s, chosen, *entry, args.params, param_diag, param_error);
-    param_diag.print(stderr);
+    print_diagnostics(param_diag);
     if (!param_error.empty()) print_error("--param " + param_error);
     if (!params) return 2;
     s.integrator = chosen;
@@ -260,6 +279,12 @@ int run_render(const RenderArgs& args) {
     opt.clamp = float(args.clamp.value_or(s.clamp));
     opt.crop = crop;
     opt.layers = layers;
+    opt.group = args.group;
+    if (many && !root && std::getenv("NEU_TEST_MPI_SEED_OFFSET")) {
+        // A test hook only (tests/app/mpi_render_test.cpp): ranks that disagree about the seed,
+        // a distributed image that must differ from the one-process image.
+        opt.seed += uint64_t(std::atoi(std::getenv("NEU_TEST_MPI_SEED_OFFSET")));
+    }
     if (args.clamp && !(opt.clamp > 0 && std::isfinite(opt.clamp))) {
         print_error("--clamp must be a radiance > 0 within the float range, got " + std::to_string(*args.clamp));
         return 2;
@@ -267,8 +292,8 @@ int run_render(const RenderArgs& args) {
     if (args.write_strategies) {
         if (chosen != "bdpt") { print_error("--write-strategies needs --integrator bdpt"); return 2; }
         std::error_code ec;
-        fs::create_directories(*args.write_strategies, ec);
-        if (!fs::is_directory(*args.write_strategies, ec)) {
+        if (root) fs::create_directories(*args.write_strategies, ec);
+        if (root && !fs::is_directory(*args.write_strategies, ec)) {
             print_error("cannot create the strategies folder '" + *args.write_strategies + "'");
             return 2;
         }
@@ -277,8 +302,8 @@ int run_render(const RenderArgs& args) {
     if (args.write_techniques) {
         if (chosen != "vcm" && chosen != "bpm") { print_error("--write-techniques needs --integrator vcm or bpm"); return 2; }
         std::error_code ec;
-        fs::create_directories(*args.write_techniques, ec);
-        if (!fs::is_directory(*args.write_techniques, ec)) {
+        if (root) fs::create_directories(*args.write_techniques, ec);
+        if (root && !fs::is_directory(*args.write_techniques, ec)) {
             print_error("cannot create the techniques folder '" + *args.write_techniques + "'");
             return 2;
         }
@@ -343,7 +368,7 @@ int run_render(const RenderArgs& args) {
         return 2;
     }
     opt.pass_finished = observers.hook();
-    ProgressBar bar(args.quiet ? ProgressBar::Mode::Off
+    ProgressBar bar(quiet ? ProgressBar::Mode::Off
                                : (::isatty(STDERR_FILENO) ? ProgressBar::Mode::Terminal : ProgressBar::Mode::Lines));
     opt.progress = [&](const RenderProgress& p) { bar.update(p); };
 
@@ -357,6 +382,8 @@ int run_render(const RenderArgs& args) {
     RenderResult result = integrator->render(*scene, opt);
     scene->ray_log = nullptr;
     bar.finish();
+    // The other ranks' share is on rank 0 now: what they made is not a result of its own.
+    if (!root) return 0;
     if (ray_log && result.spp > 0 &&
         !ray_log->write(*args.dump_rays + ".closest.nrays", *args.dump_rays + ".shadow.nrays", io_error)) {
         print_error(io_error);
@@ -374,7 +401,7 @@ int run_render(const RenderArgs& args) {
         std::fprintf(stderr, "neumann: interrupted before the first pass finished; nothing written\n");
         return 130;
     }
-    if (result.cancelled && !args.quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
+    if (result.cancelled && !quiet) std::fprintf(stderr, "neumann: interrupted; writing the %d spp rendered so far\n", result.spp);
 
     // Linear formats keep scene radiance untouched; PNG gets exposure, the tone curve and sRGB.
     const Image out_image = ext == ".png" && !as_is ? tonemap(result.image, s.exposure, s.tonemap) : result.image;
@@ -386,12 +413,12 @@ int run_render(const RenderArgs& args) {
     if (args.stats) {
         const double rps = result.seconds > 0 ? double(result.rays) / result.seconds : 0.0;
         const std::string text = fmt::format(
-            "{{\n  \"integrator\": \"{}\",\n  \"spp\": {},\n  \"seconds\": {:.6f},\n  \"threads\": {},\n"
+            "{{\n  \"integrator\": \"{}\",\n  \"spp\": {},\n  \"seconds\": {:.6f},\n  \"threads\": {},\n  \"ranks\": {},\n"
             "  \"rays\": {},\n  \"samples\": {},\n  \"samples_per_second\": {:.3f},\n  \"rays_per_second\": {:.3f},\n"
             "  \"invalid_samples\": {},\n  \"resolution\": [{}, {}],\n  \"accel\": \"{}\",\n  \"accel_build_ms\": {:.3f},\n"
             "  \"crop\": [{}, {}, {}, {}],\n  \"triangles\": {},\n  \"skipped_triangles\": {},\n  \"cancelled\": {},\n  \"scene\": \"{}\",\n"
             "  \"output\": \"{}\"{}\n}}\n",
-            integrator->name(), result.spp, result.seconds, thread_count(), result.rays, result.samples, sps, rps,
+            integrator->name(), result.spp, result.seconds, thread_count(), args.group ? args.group->size() : 1, result.rays, result.samples, sps, rps,
             result.invalid_samples, scene->camera.width(), scene->camera.height(), scene->accel() ? scene->accel()->name() : "none",
             scene->accel_build_ms, window.x0, window.y0, window.x1, window.y1, scene->triangle_count(), skipped, result.cancelled ? "true" : "false", json::escape(args.scene),
             json::escape(output),
@@ -400,7 +427,7 @@ int run_render(const RenderArgs& args) {
                                  : std::string()));
         if (!write_text_atomically(*args.stats, text, io_error)) { print_error(io_error); return 1; }
     }
-    if (!args.quiet) {
+    if (!quiet) {
         std::fprintf(stderr, "neumann: wrote %s (%dx%d, %s, %d spp, %s rendering after %s loading, %.2f Msamples/s, %.2f Mrays/s)\n",
                      fs::absolute(output).string().c_str(), result.image.width, result.image.height,
                      integrator->name(), result.spp, format_duration(result.seconds).c_str(), format_duration(load_s).c_str(),

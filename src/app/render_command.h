@@ -9,6 +9,8 @@
 
 namespace neumann {
 
+class ProcessGroup;
+
 struct RenderArgs {
     std::string scene;
     std::string output;              // default: the scene's name with .png beside the working folder
@@ -28,6 +30,9 @@ struct RenderArgs {
     std::vector<std::string>* warnings = nullptr;  // if set, also given the warnings printed
     const std::atomic<bool>* cancel = nullptr;   // set by the first Ctrl-C
     std::atomic<bool>* rendering = nullptr;      // set once loading is over and rendering begins
+    /// The processes of `mpirun -np N` rendering this image together (docs/distributed.md);
+    /// nullptr: this one alone. Only rank 0 reports progress and writes files.
+    const ProcessGroup* group = nullptr;
 };
 
 struct InfoArgs {

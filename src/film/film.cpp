@@ -78,4 +78,38 @@ bool Film::load(StateReader& r) {
     return true;
 }
 
+void Film::export_rect(StateWriter& w, int x0, int y0, int x1, int y1) const {
+    std::vector<Pixel> pixels;
+    std::vector<double> channels;
+    for (int y = y0; y < y1; ++y) {
+        const size_t row = size_t(y) * size_t(width_);
+        pixels.insert(pixels.end(), pixels_.begin() + ptrdiff_t(row + size_t(x0)), pixels_.begin() + ptrdiff_t(row + size_t(x1)));
+        channels.insert(channels.end(), channels_.begin() + ptrdiff_t((row + size_t(x0)) * channel_count_),
+                        channels_.begin() + ptrdiff_t((row + size_t(x1)) * channel_count_));
+    }
+    w.put_vector(pixels);
+    w.put_vector(channels);
+}
+
+bool Film::import_rect(StateReader& r, int x0, int y0, int x1, int y1) {
+    std::vector<Pixel> pixels;
+    std::vector<double> channels;
+    r.get_vector(pixels);
+    r.get_vector(channels);
+    const bool inside = x0 >= 0 && y0 >= 0 && x0 <= x1 && y0 <= y1 && x1 <= width_ && y1 <= height_;
+    const size_t n = inside ? size_t(x1 - x0) * size_t(y1 - y0) : 0;
+    if (!r.ok() || !inside || pixels.size() != n || channels.size() != n * channel_count_) {
+        r.fail();
+        return false;
+    }
+    const size_t w = size_t(x1 - x0);
+    for (int y = y0; y < y1; ++y) {
+        const size_t row = size_t(y) * size_t(width_), k = size_t(y - y0) * w;
+        std::copy(pixels.begin() + ptrdiff_t(k), pixels.begin() + ptrdiff_t(k + w), pixels_.begin() + ptrdiff_t(row + size_t(x0)));
+        std::copy(channels.begin() + ptrdiff_t(k * channel_count_), channels.begin() + ptrdiff_t((k + w) * channel_count_),
+                  channels_.begin() + ptrdiff_t((row + size_t(x0)) * channel_count_));
+    }
+    return true;
+}
+
 }  // namespace neumann

@@ -78,6 +78,11 @@ class Film {
     /// another size.
     void save(StateWriter& w) const;
     bool load(StateReader& r);
+    /// The camera-sample sums (pixels and channels) of the rectangle [x0, x1) x [y0, y1), for
+    /// another process rendering the same image; import_rect replaces the rectangle's sums with
+    /// them (false, the film unchanged, when they do not fit).
+    void export_rect(StateWriter& w, int x0, int y0, int x1, int y1) const;
+    bool import_rect(StateReader& r, int x0, int y0, int x1, int y1);
 
   private:
     struct Pixel { double sum[3] = {0, 0, 0}; double weight = 0; };

@@ -309,6 +309,7 @@ RenderResult BdptIntegrator::render(const Scene& scene, const RenderOptions& opt
     if (write_strategies_dir_.empty()) return PixelIntegrator::render(scene, options);
     std::vector<StrategyImage> strategies;
     RenderResult r = render_with_strategies(scene, options, strategies);
+    if (!writes_results(options.group)) return r;  // a distributed render: rank 0 has the images
     std::error_code ec;
     std::filesystem::create_directories(write_strategies_dir_, ec);
     for (const StrategyImage& si : strategies) {

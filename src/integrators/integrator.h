@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "core/image.h"
+#include "core/process_group.h"
 #include "scene/scene.h"
 #include "scene_file/render_settings.h"
 
@@ -77,6 +78,9 @@ struct RenderOptions {
     /// continues from it (the caller has checked where it came from; a state that does not fit
     /// is refused with RenderResult::error).
     const std::string* resume = nullptr;
+    /// The processes rendering this image together (docs/distributed.md); nullptr: this one alone.
+    /// Rank 0's result is the image; the others' results hold only their share of the counters.
+    const ProcessGroup* group = nullptr;
 };
 
 /// The options a scene file's settings ask for (integrator and its parameters aside); the app then

@@ -4,6 +4,7 @@
 #include <mutex>
 
 #include "core/parallel.h"
+#include "core/process_group.h"
 #include "film/film.h"
 #include "film/filter.h"
 #include "integrators/pass_planner.h"
@@ -52,6 +53,12 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     constexpr int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
     const int64_t tile_count = int64_t(tiles_x) * tiles_y;
+    // A distributed render: rank r renders the tiles t with t % ranks == r, every sample of them,
+    // so each pixel's samples are still summed by one process in one order; rank 0 applies every
+    // rank's splats in the one-process order and gathers the tiles' sums at the end.
+    const ProcessGroup* group = distributed(options.group) ? options.group : nullptr;
+    const int rank = group ? group->rank() : 0, ranks = group ? group->size() : 1;
+    const int64_t owned_tiles = tile_count > rank ? (tile_count - rank + ranks - 1) / ranks : 0;
     PassPlanner planner(options, max_pass_samples());
     const int sampler_spp = planner.unbounded() ? 1024 : planner.target();
 
@@ -118,10 +125,70 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         options.progress(p);
     };
 
+    // A distributed pass's splats: every rank's recorders of its tiles to rank 0, which then
+    // holds the recorders of all tiles (and applies them as one process would).
+    auto gather_splats = [&]() -> bool {
+        StateWriter w;
+        if (rank != 0)
+            for (int64_t t = rank; t < tile_count; t += ranks) {
+                if (splats[size_t(t)].empty()) continue;
+                w.put(t);
+                splats[size_t(t)].save(w);
+                splats[size_t(t)].release();
+            }
+        const std::vector<std::string> parts = group->gather(w.bytes());
+        if (rank != 0) return true;
+        for (int64_t t = 0; t < tile_count; ++t)
+            if (t % ranks != 0) splats[size_t(t)].release();
+        const size_t pixels = size_t(width) * size_t(height);
+        for (size_t from = 1; from < parts.size(); ++from) {
+            StateReader r(parts[from]);
+            while (!r.at_end()) {
+                const int64_t t = r.get<int64_t>();
+                if (!r.ok() || t < 0 || t >= tile_count || t % ranks != int64_t(from) || !splats[size_t(t)].load(r, pixels))
+                    return false;
+            }
+        }
+        return true;
+    };
+    // At the end: the camera-sample sums and the integrator's per-pixel state of every tile to
+    // rank 0.
+    auto gather_tiles = [&]() -> bool {
+        auto rect = [&](int64_t t, int& x0, int& y0, int& x1, int& y1) {
+            x0 = int(t % tiles_x) * tile;
+            y0 = int(t / tiles_x) * tile;
+            x1 = std::min(x0 + tile, width);
+            y1 = std::min(y0 + tile, height);
+        };
+        StateWriter w;
+        int x0, y0, x1, y1;
+        if (rank != 0)
+            for (int64_t t = rank; t < tile_count; t += ranks) {
+                rect(t, x0, y0, x1, y1);
+                w.put(t);
+                film.export_rect(w, x0, y0, x1, y1);
+                save_pixel_state(w, x0, y0, x1, y1);
+            }
+        const std::vector<std::string> parts = group->gather(w.bytes());
+        for (size_t from = 1; from < parts.size(); ++from) {
+            StateReader r(parts[from]);
+            while (!r.at_end()) {
+                const int64_t t = r.get<int64_t>();
+                if (!r.ok() || t < 0 || t >= tile_count || t % ranks != int64_t(from)) return false;
+                rect(t, x0, y0, x1, y1);
+                if (!film.import_rect(r, x0, y0, x1, y1) || !load_pixel_state(r, x0, y0, x1, y1) || !r.ok()) return false;
+            }
+        }
+        return true;
+    };
+
     for (;;) {
-        const int n = planner.next(spp_done, elapsed());
+        int n = planner.next(spp_done, elapsed());
+        if (n > 0 && cancelled()) n = -1;
+        // Rank 0 decides every pass (the time budget, Ctrl-C); -1: cancelled.
+        if (group) n = group->broadcast(n);
         if (n == 0) break;
-        if (cancelled()) { result.cancelled = true; break; }
+        if (n < 0) { result.cancelled = true; break; }
         const int first = spp_done;
         const auto pass_start = clock::now();
         const PassInfo pass{pass_index, first, n};
@@ -131,7 +198,7 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         // Tiles are handed out in order. With one sample per pixel in the pass (large images),
         // each tile's splats are applied as soon as every tile before it is done, so the memory
         // they take stays small; with more, the order (sample, tile, pixel) needs the whole pass.
-        const bool apply_as_tiles_finish = n == 1;
+        const bool apply_as_tiles_finish = n == 1 && !group;
         std::atomic<int64_t> next_tile{0}, tiles_done{0};
         std::atomic<bool> interrupted{false};
         std::mutex apply_mutex;
@@ -195,18 +262,20 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             const int64_t done = tiles_done.fetch_add(1) + 1;
             if (options.progress && progress_mutex.try_lock()) {
                 std::lock_guard<std::mutex> lock(progress_mutex, std::adopt_lock);
-                if (elapsed() - last_report_s >= 1.0) report(first + double(n) * double(done) / double(tile_count));
+                if (elapsed() - last_report_s >= 1.0) report(first + double(n) * double(done) / double(owned_tiles));
             }
         };
         parallel_for(0, thread_count(), [&](int64_t) {
             for (;;) {
                 if (interrupted.load(std::memory_order_relaxed)) return;
-                const int64_t t = next_tile.fetch_add(1);
+                const int64_t t = rank + next_tile.fetch_add(1) * ranks;
                 if (t >= tile_count) return;
                 render_tile(t);
             }
         });
-        if (interrupted.load()) {
+        // A pass interrupted on any rank is dropped on all.
+        const bool dropped = group ? group->any(interrupted.load()) : interrupted.load();
+        if (dropped) {
             // Leave the films as the last finished pass left them.
             for (int64_t t = 0; t < tile_count; ++t) {
                 splats[size_t(t)].release();
@@ -218,7 +287,13 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             result.cancelled = true;
             break;
         }
-        if (!apply_as_tiles_finish) {
+        if (group && !gather_splats()) {
+            // Only rank 0 sees this; its caller ends the group (the others wait for the next pass).
+            result.error = "a rank sent splats that do not fit this render";
+            result.image = Image(width, height);
+            return result;
+        }
+        if (!apply_as_tiles_finish && writes_results(group)) {
             // Splats in the fixed order (sample, tile, pixel, creation); see splat_recorder.h.
             bool any_splats = false;
             for (const SplatRecorder& rec : splats) any_splats |= !rec.empty();
@@ -249,6 +324,15 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     }
 
     if (options.checkpoint) save();  // at the end, and after Ctrl-C (the finished passes)
+    if (group) {
+        if (!gather_tiles()) result.error = "a rank sent tiles that do not fit this render";
+        uint64_t sums[2] = {0, 0};
+        for (const auto& c : counters) { sums[0] += c.rays; sums[1] += c.invalid; }
+        group->sum_to_root(sums, 2);
+        for (auto& c : counters) c = PathCounters{};
+        counters[0].rays = sums[0];
+        counters[0].invalid = sums[1];
+    }
     result.image = film.develop(light_splat_samples(scene, options, std::max(spp_done, 1)));
     complete_image(result.image);
     if (layout.count > 0) result.layers = develop_layers(film, layout, spp_done);

@@ -86,6 +86,13 @@ class PixelIntegrator : public Integrator {
 
     virtual void save_state(StateWriter&) const {}
     virtual bool load_state(StateReader&) const { return true; }
+
+    /// A distributed render (docs/distributed.md): what the integrator keeps per pixel outside
+    /// the films (SPPM's statistics) for the film rectangle [x0, x1) x [y0, y1), written by the
+    /// rank that rendered those pixels and read by rank 0 before complete_image. load_pixel_state
+    /// returns false when the state does not fit. The defaults keep nothing.
+    virtual void save_pixel_state(StateWriter&, int /*x0*/, int /*y0*/, int /*x1*/, int /*y1*/) const {}
+    virtual bool load_pixel_state(StateReader&, int /*x0*/, int /*y0*/, int /*x1*/, int /*y1*/) const { return true; }
 };
 
 /// Integrators that estimate each pixel from camera paths (path, ao, normals, albedo): the driver's

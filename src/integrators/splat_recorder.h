@@ -61,6 +61,28 @@ class SplatRecorder {
         std::vector<uint32_t>().swap(starts_);
     }
     bool empty() const { return entries_.empty(); }
+
+    /// What a finished tile recorded, for the process that applies the splats (another rank of a
+    /// distributed render); load replaces this recorder's content with it, checking that every
+    /// splat falls inside films of `pixels` pixels (false, the recorder emptied, otherwise).
+    void save(StateWriter& w) const {
+        w.put(int32_t(samples_));
+        w.put_vector(entries_);
+        w.put_vector(starts_);
+    }
+    bool load(StateReader& r, size_t pixels) {
+        samples_ = r.get<int32_t>();
+        bool ok = r.get_vector(entries_) && r.get_vector(starts_) && samples_ > 0 && !starts_.empty() &&
+                  (starts_.size() - 1) % size_t(samples_) == 0 && starts_.back() == entries_.size();
+        for (size_t k = 1; ok && k < starts_.size(); ++k) ok = starts_[k - 1] <= starts_[k];
+        for (size_t e = 0; ok && e < entries_.size(); ++e) ok = entries_[e].pixel < pixels;
+        if (!ok) {
+            r.fail();
+            release();
+            samples_ = 0;
+        }
+        return ok;
+    }
     size_t size() const { return entries_.size(); }
 
   private:

@@ -53,6 +53,15 @@ RenderResult ManyLightsIntegrator::render(const Scene& scene, const RenderOption
         total.cut_nodes += c.cut_nodes;
         total.full_cuts += c.full_cuts;
     }
+    if (distributed(options.group)) {
+        // Each rank shaded the pixels of its own tiles.
+        uint64_t v[4] = {total.receivers, total.shadow_rays, total.cut_nodes, total.full_cuts};
+        options.group->sum_to_root(v, 4);
+        total.receivers = v[0];
+        total.shadow_rays = v[1];
+        total.cut_nodes = v[2];
+        total.full_cuts = v[3];
+    }
     const double pixels = double(std::max<size_t>(r.image.pixels.size(), 1));
     const double passes = double(std::max(st.passes, 1));
     r.extra_stats = {{"light_paths", double(st.light_paths)},

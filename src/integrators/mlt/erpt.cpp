@@ -69,6 +69,12 @@ RenderResult ErptIntegrator::render(const Scene& scene, const RenderOptions& opt
     RenderResult r = PixelIntegrator::render(scene, options);
     Counts all;
     for (const Counts& c : counts_) { all.proposed += c.proposed; all.accepted += c.accepted; all.chains += c.chains; }
+    if (distributed(options.group)) {
+        // Each rank ran the chains of its own pixels.
+        uint64_t v[3] = {all.proposed, all.accepted, all.chains};
+        options.group->sum_to_root(v, 3);
+        all = {v[0], v[1], v[2]};
+    }
     if (!options.crop.empty())
         r.warnings.push_back("erpt with a crop: its chains start inside the window only, which biases pixels near its edges");
     if (options.layers.any()) r.warnings.push_back("erpt writes no extra layers (--aov)");

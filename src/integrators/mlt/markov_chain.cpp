@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "core/parallel.h"
+#include "core/process_group.h"
 #include "core/state_io.h"
 #include "integrators/pass_planner.h"
 
@@ -329,14 +330,23 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
         return img;
     };
 
+    // A distributed render: every rank ran the same bootstrap; chain j mutates on rank
+    // j % ranks, and rank 0 adds up the integer sums (exactly) and takes the other ranks' chains.
+    const ProcessGroup* group = distributed(options.group) ? options.group : nullptr;
+    const int rank = group ? group->rank() : 0, ranks = group ? group->size() : 1;
+    const int64_t owned_chains = C > rank ? (C - rank + ranks - 1) / ranks : 0;
+
     PassPlanner planner(options, 4096);
     double last_checkpoint_s = 0;
     if (C == 0) spp_done = planner.unbounded() ? 1 : planner.target();  // nothing to see: a black image
     std::vector<std::vector<int64_t>> saved;
     while (C > 0) {
-        const int n = planner.next(spp_done, elapsed());
+        int n = planner.next(spp_done, elapsed());
+        if (n > 0 && cancelled()) n = -1;
+        // Rank 0 decides every pass (the time budget, Ctrl-C); -1: cancelled.
+        if (group) n = group->broadcast(n);
         if (n == 0) break;
-        if (cancelled()) { result.cancelled = true; break; }
+        if (n < 0) { result.cancelled = true; break; }
         const auto pass_start = clock::now();
         if (options.cancel) {
             // An interrupted pass leaves no trace: the sums and what each chain has not yet splatted.
@@ -351,7 +361,8 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
         // chain's share.
         const int64_t before = int64_t(spp_done) * A, after = int64_t(spp_done + n) * A;
         auto share = [C](int64_t mutations, int64_t j) { return (mutations + C - 1 - j) / C; };
-        parallel_for(0, C, [&](int64_t j) {
+        parallel_for(0, owned_chains, [&](int64_t k) {
+            const int64_t j = rank + k * ranks;
             Chain& ch = chains[size_t(j)];
             MetropolisStreams& st = *ch.streams;
             ChainCounters& cnt = ch.counts;
@@ -387,7 +398,8 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
                 }
             }
         });
-        if (interrupted.load()) {
+        // A pass interrupted on any rank is dropped on all.
+        if (group ? group->any(interrupted.load()) : interrupted.load()) {
             if (options.cancel) {
                 sums = std::move(saved);
                 for (Chain& ch : chains) {
@@ -411,6 +423,35 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     }
 
     if (options.checkpoint) save();  // at the end, and after Ctrl-C (the finished passes)
+    if (group) {
+        // What develop reads of each chain: its counters and the state it has not yet splatted.
+        StateWriter w;
+        if (rank != 0)
+            for (int64_t j = rank; j < C; j += ranks) {
+                const Chain& ch = chains[size_t(j)];
+                w.put(j);
+                w.put(ch.counts);
+                w.put_vector(ch.current.contributions);
+                w.put(ch.current.f);
+                w.put(ch.current_weight);
+            }
+        const std::vector<std::string> parts = group->gather(w.bytes());
+        for (size_t from = 1; from < parts.size(); ++from) {
+            StateReader r(parts[from]);
+            while (r.ok() && !r.at_end()) {
+                const int64_t j = r.get<int64_t>();
+                if (!r.ok() || j < 0 || j >= C || j % ranks != int64_t(from)) { r.fail(); break; }
+                Chain& ch = chains[size_t(j)];
+                ch.counts = r.get<ChainCounters>();
+                r.get_vector(ch.current.contributions);
+                ch.current.f = r.get<float>();
+                ch.current_weight = r.get<double>();
+            }
+            if (!r.ok()) result.error = "a rank sent chains that do not fit this render";
+        }
+        for (auto& v : sums)
+            if (!v.empty()) group->sum_to_root(v.data(), v.size());
+    }
     result.image = develop();
     result.spp = spp_done;
     result.seconds = elapsed();

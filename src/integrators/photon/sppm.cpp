@@ -45,6 +45,8 @@ struct SppmIntegrator::State {
     CropWindow window;
     std::vector<PixelStats> stats;     // per window pixel
     std::vector<PixelGather> gather;   // per window pixel, this pass
+    std::vector<uint8_t> sampled;      // per window pixel: rendered here (a distributed render's
+                                       // ranks each render their own tiles)
     PhotonSet photons;
     HashGrid grid;
     int64_t paths_per_iteration = 0;
@@ -87,6 +89,7 @@ RenderResult SppmIntegrator::render(const Scene& scene, const RenderOptions& opt
     const float r0 = radius_ > 0 ? radius_ : auto_photon_radius(scene);
     state.stats.assign(pixels, PixelStats{r0, 0, {0, 0, 0}});
     state.gather.assign(pixels, PixelGather{});
+    state.sampled.assign(pixels, uint8_t(0));
     state.paths_per_iteration = photons_ > 0 ? photons_ : int64_t(scene.camera.width()) * scene.camera.height();
     state.max_radius = r0;
     state_ = &state;
@@ -115,8 +118,20 @@ void SppmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options
     t.max_bounces = std::max(0, options.max_depth - 1);
     t.min_bounces = 1;
     trace_photons(scene, t, st.photons);
+    // The grid's cells fit the largest radius of the image. A distributed render's ranks keep
+    // the statistics of their own pixels only: the largest over the pixels each has rendered, then
+    // over the ranks (the order the grid visits photons in, and so every sum, depends on it).
     float r_max = 0;
-    for (const PixelStats& s : st.stats) r_max = std::max(r_max, s.radius);
+    if (distributed(options.group)) {
+        bool any = false;
+        for (size_t i = 0; i < st.stats.size(); ++i)
+            if (st.sampled[i]) { r_max = std::max(r_max, st.stats[i].radius); any = true; }
+        if (!any) r_max = 0;
+        r_max = float(options.group->max(double(r_max)));
+        if (!(r_max > 0)) r_max = st.stats.empty() ? 0 : st.stats[0].radius;  // the first pass: all at r0
+    } else {
+        for (const PixelStats& s : st.stats) r_max = std::max(r_max, s.radius);
+    }
     st.max_radius = r_max;
     const auto t0 = std::chrono::steady_clock::now();
     st.grid.build(st.photons.positions, std::max(r_max, 1e-30f));
@@ -127,6 +142,7 @@ Spectrum SppmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
     State& st = *state_;
     const Scene& scene = ctx.scene;
     const int max_depth = ctx.options.max_depth;
+    st.sampled[size_t(y - st.window.y0) * size_t(st.window.width()) + size_t(x - st.window.x0)] = 1;
     // PPM replays the first iteration's camera path (its ray and delta bounces); the light
     // sampling at the hit point still draws new numbers every iteration.
     if (fixed_) sampler.start_pixel_sample(x, y, 0);
@@ -272,6 +288,20 @@ bool SppmIntegrator::load_state(StateReader& r) const {
     st.photon_rays = r.get<uint64_t>();
     st.build_ms = r.get<double>();
     st.iterations = r.get<int32_t>();
+    return r.ok();
+}
+
+void SppmIntegrator::save_pixel_state(StateWriter& w, int x0, int y0, int x1, int y1) const {
+    const State& st = *state_;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) w.put(st.stats[size_t(y) * size_t(st.window.width()) + size_t(x)]);
+}
+
+bool SppmIntegrator::load_pixel_state(StateReader& r, int x0, int y0, int x1, int y1) const {
+    State& st = *state_;
+    if (x0 < 0 || y0 < 0 || x1 > st.window.width() || y1 > st.window.height()) return false;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) st.stats[size_t(y) * size_t(st.window.width()) + size_t(x)] = r.get<PixelStats>();
     return r.ok();
 }
 

@@ -38,6 +38,8 @@ class SppmIntegrator : public PixelIntegrator {
     void complete_image(Image& image) const override;
     void save_state(StateWriter& w) const override;
     bool load_state(StateReader& r) const override;
+    void save_pixel_state(StateWriter& w, int x0, int y0, int x1, int y1) const override;
+    bool load_pixel_state(StateReader& r, int x0, int y0, int x1, int y1) const override;
 
   private:
     struct State;

@@ -122,6 +122,7 @@ RenderResult VcmIntegrator::render(const Scene& scene, const RenderOptions& opti
     if (write_techniques_dir_.empty()) return render_image(scene, options);
     Image connections, merging;
     RenderResult r = render_with_techniques(scene, options, connections, merging);
+    if (!writes_results(options.group)) return r;  // a distributed render: rank 0 has the images
     std::error_code ec;
     std::filesystem::create_directories(write_techniques_dir_, ec);
     std::string err;
