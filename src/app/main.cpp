@@ -193,10 +193,11 @@ int main(int argc, char** argv) {
     std::unique_ptr<neumann::MpiProcessGroup> group;
     if (ranks > 0) group = std::make_unique<neumann::MpiProcessGroup>(argc, argv);
     const neumann::ProcessGroup* process_group = group.get();
-    // A process that fails while the others wait for it in a collective ends them all (no image
-    // is written); a successful one finalises MPI on the way out.
+    // A process that fails while the others may wait for it in a collective ends them all (no
+    // image is written); one that succeeded, or was interrupted after every rank had finished
+    // (130), finalises MPI on the way out.
     auto finish = [&](int code) {
-        if (code != 0 && group && group->size() > 1) {
+        if (code != 0 && code != 130 && group && group->size() > 1) {
             std::fflush(stderr);
             group->abort(code);
         }
