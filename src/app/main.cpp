@@ -170,6 +170,10 @@ int run_command(int argc, char** argv, const neumann::ProcessGroup* group) {
     if (fp_traps || fp_traps_requested_by_environment()) {
         if (!enable_fp_traps()) std::fprintf(stderr, "neumann: --fp-traps is not supported on this platform\n");
     }
+    if (group && group->size() > 1 && !*render) {
+        std::fprintf(stderr, "neumann: error: only `render` runs distributed under mpirun -np N (docs/distributed.md)\n");
+        return 2;
+    }
     if (*render) {
         args.group = group;
         args.cancel = &g_cancel;
