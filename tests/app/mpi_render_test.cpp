@@ -77,6 +77,24 @@ TEST(MpiRender, ThreeRanksSplitTheTilesUnevenlyAndKeepTheLayers) {
     }
 }
 
+TEST(MpiRender, StrategyImagesAndCropsAreTheOneProcessOnes) {
+    // BDPT's per-strategy images come from rank 0 alone and hold every rank's splats; a crop's
+    // tiles are the window's.
+    const fs::path d1 = scratch("strategies1"), d2 = scratch("strategies2");
+    const fs::path one = scratch("crop1.exr"), two = scratch("crop2.exr");
+    const std::string extra = "--crop 5,7,50,40 --write-strategies ";
+    ASSERT_EQ(run(render_args("bdpt", one, extra + d1.string())).code, 0);
+    const CliRun r = mpirun(2, render_args("bdpt", two, extra + d2.string()));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(slurp(one) == slurp(two));
+    size_t files = 0;
+    for (const auto& e : fs::directory_iterator(d1)) {
+        ++files;
+        EXPECT_TRUE(slurp(e.path()) == slurp(d2 / e.path().filename())) << e.path().filename();
+    }
+    EXPECT_GT(files, 10u);
+}
+
 TEST(MpiRender, RanksWithAnotherSeedGiveAnotherImage) {
     // The comparison above can fail: ranks 1.. with another seed change their tiles.
     for (const std::string name : {"path", "bdpt"}) {
