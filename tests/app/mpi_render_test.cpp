@@ -19,10 +19,18 @@ const std::string mpi_env =
     "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
     "PRTE_MCA_rmaps_default_mapping_policy=:oversubscribe";
 
+/// The sanitizers' options for the ranks: MPI's own libraries leak at MPI_Finalize by design,
+/// so a sanitizer build checks the ranks for everything but leaks (one process is still checked
+/// for leaks, by the renders of run()).
+std::string sanitizer_env() {
+    const char* a = std::getenv("ASAN_OPTIONS");
+    return std::string("ASAN_OPTIONS=") + (a && *a ? std::string(a) + ":" : "") + "detect_leaks=0";
+}
+
 /// `mpirun -np ranks neumann args` with `env` set for every rank.
 CliRun mpirun(int ranks, const std::string& args, const std::string& env = "") {
     const fs::path err = scratch("mpi_stderr.txt");
-    const std::string cmd = "env " + mpi_env + " " + env + " " + NEU_MPIEXEC + " -np " + std::to_string(ranks) + " " + exe +
+    const std::string cmd = "env " + mpi_env + " " + sanitizer_env() + " " + env + " " + NEU_MPIEXEC + " -np " + std::to_string(ranks) + " " + exe +
                             " " + args + " 2> " + err.string() + " > /dev/null";
     const int status = std::system(cmd.c_str());
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : (WIFSIGNALED(status) ? 128 + WTERMSIG(status) : -1);
