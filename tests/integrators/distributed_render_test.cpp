@@ -4,6 +4,7 @@
 // bit for bit; tests/app/mpi_render_test.cpp does the same through mpirun.
 #include <oneapi/tbb/task_arena.h>
 
+#include <atomic>
 #include <barrier>
 #include <cstring>
 #include <thread>
@@ -98,8 +99,11 @@ RenderOptions options(const LoadedScene& scene) {
 }
 
 /// Rank 0's result of `ranks` simulated ranks, each on two threads of its own; ranks 1.. add
-/// other_seed to the seed (the negative control).
-RenderResult render_distributed(const std::string& name, int ranks, const LayerRequest& layers = {}, uint64_t other_seed = 0) {
+/// other_seed to the seed (the negative control); cancel_rank (if >= 0) has Ctrl-C pressed before
+/// it starts.
+RenderResult render_distributed(const std::string& name, int ranks, const LayerRequest& layers = {}, uint64_t other_seed = 0,
+                                int cancel_rank = -1) {
+    std::atomic<bool> cancelled{true}, running{false};
     Exchange ex(ranks);
     std::vector<RenderResult> results(static_cast<size_t>(ranks));
     std::vector<std::thread> threads;
@@ -112,6 +116,7 @@ RenderResult render_distributed(const std::string& name, int ranks, const LayerR
             opt.layers = layers;
             opt.group = &group;
             if (r > 0) opt.seed += other_seed;
+            opt.cancel = r == cancel_rank ? &cancelled : &running;
             tbb::task_arena arena(2);
             arena.execute([&] { results[size_t(r)] = integ->render(*scene.scene, opt); });
         });
@@ -156,6 +161,15 @@ TEST(DistributedRenderControl, RanksWithAnotherSeedChangeTheImage) {
         const RenderResult alone = render_alone(name), r = render_distributed(name, 2, {}, 1);
         EXPECT_FALSE(same_bits(r.image, alone.image)) << name;
     }
+}
+
+TEST_P(DistributedRender, CtrlCOnOneRankStopsEveryRank) {
+    // Ctrl-C seen by rank 1 only, wherever the integrator checks it first (a bootstrap, photon
+    // tracing, the first pass): every rank must stop (a rank that went on alone would wait for the
+    // others for ever), and rank 0 reports the render cancelled with nothing finished.
+    const RenderResult r = render_distributed(GetParam(), 2, {}, 0, 1);
+    EXPECT_TRUE(r.cancelled);
+    EXPECT_EQ(r.spp, 0);
 }
 
 TEST(DistributedRenderLayers, LayersComeFromTheirOwners) {

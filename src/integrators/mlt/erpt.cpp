@@ -55,7 +55,8 @@ RenderResult ErptIntegrator::render(const Scene& scene, const RenderOptions& opt
             if (std::isfinite(s.f)) sums[size_t(c)] += s.f;
         }
     });
-    if (stop.load()) {
+    // Every rank of a distributed render estimates the deposit: all stop if any was interrupted.
+    if (distributed(options.group) ? options.group->any(stop.load()) : stop.load()) {
         RenderResult r;
         r.cancelled = true;
         const CropWindow w = render_window(options.crop, scene.camera.width(), scene.camera.height());

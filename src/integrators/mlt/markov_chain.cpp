@@ -203,7 +203,8 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
                 boot[size_t(k)][size_t(i)] = sample.f;
             }
         });
-        if (interrupted.load()) {
+        // Every rank of a distributed render runs the bootstrap: all stop if any was interrupted.
+        if (distributed(options.group) ? options.group->any(interrupted.load()) : interrupted.load()) {
             result.cancelled = true;
             result.image = Image(window.width(), window.height());
             result.seconds = elapsed();
