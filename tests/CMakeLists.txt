@@ -39,6 +39,12 @@ if(TARGET neu_preview)  # the live preview's server, with cpp-httplib's client
 endif()
 if(TARGET test_app AND TARGET neumann)
   add_dependencies(test_app neumann)
+  # tests/app/mpi_render_test.cpp runs mpirun when there is one and neumann has MPI; it skips otherwise.
+  if(NEU_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+    target_compile_definitions(test_app PRIVATE NEU_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  else()
+    message(STATUS "Distributed rendering tests skipped: no MPI or no mpirun")
+  endif()
 endif()
 if(TARGET test_app AND TARGET neu_preview)  # the --serve tests run only where the preview is built
   target_compile_definitions(test_app PRIVATE NEU_HAVE_PREVIEW=1)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 #include "core/image.h"
+#include "core/process_group.h"
 #include "scene/scene.h"
 #include "scene_file/render_settings.h"
 
@@ -81,6 +82,9 @@ struct RenderOptions {
     /// continues from it (the caller has checked where it came from; a state that does not fit
     /// is refused with RenderResult::error).
     const std::string* resume = nullptr;
+    /// The processes rendering this image together (docs/distributed.md); nullptr: this one alone.
+    /// Rank 0's result is the image; the others' results hold only their share of the counters.
+    const ProcessGroup* group = nullptr;
 };
 
 /// True when options.stop asks the render to end now, with spp_done samples per pixel finished.
