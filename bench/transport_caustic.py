@@ -46,6 +46,15 @@ def rel_mse(img, ref, eps=1e-2):
     return s / len(ref)
 
 
+def worst_pixels_share(img, ref, n, eps=1e-2):
+    """The share of the relative MSE held by the n pixels with the largest error: near 1 when a few
+    pixels (a light seen through glass, a firefly) decide the comparison."""
+    per = [sum((img[i + c] - ref[i + c]) ** 2 / (ref[i + c] ** 2 + eps) for c in range(3))
+           for i in range(0, len(ref), 3)]
+    total = sum(per)
+    return sum(sorted(per, reverse=True)[:n]) / total if total > 0 else 0.0
+
+
 def write_png(path, w, h, rgb, exposure=1.0):
     def tone(v):
         v = max(0.0, v * exposure)
@@ -115,6 +124,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "bdpt"))
     ap.add_argument("--integrators", default="path,light,bdpt", help="compared at equal time")
     ap.add_argument("--name", default="caustic", help="prefix of the images and the plot written to --out")
+    ap.add_argument("--worst-pixels", type=int, default=10,
+                    help="also print the share of each relMSE held by this many worst pixels")
     a = ap.parse_args()
     exe = os.path.join(a.build, "neumann")
     times = [float(t) for t in a.times.split(",")]
@@ -129,14 +140,15 @@ def main():
         print(f"reference: {a.ref_integrator}, {s1['spp'] + s2['spp']} spp in {a.ref_time:g} s, "
               f"{w}x{h}, its own relative MSE ~ {ref_err:.2e}")
         series = {}
-        print(f"{'integrator':<10} {'time s':>7} {'spp':>6} {'relMSE':>10}")
+        print(f"{'integrator':<10} {'time s':>7} {'spp':>6} {'relMSE':>10} {'worst ' + str(a.worst_pixels) + ' px':>12}")
         for integ in a.integrators.split(","):
             pts = []
             for t in times:
                 (_, _, img), st = render(exe, a.scene, integ, t, 7, a, os.path.join(d, f"{integ}_{t}.pfm"))
                 e = rel_mse(img, ref)
                 pts.append((st["seconds"], e))
-                print(f"{integ:<10} {st['seconds']:>7.2f} {st['spp']:>6} {e:>10.3e}")
+                share = worst_pixels_share(img, ref, a.worst_pixels)
+                print(f"{integ:<10} {st['seconds']:>7.2f} {st['spp']:>6} {e:>10.3e} {100 * share:>11.0f}%")
                 if t == times[-1]:
                     write_png(os.path.join(a.out, f"{a.name}_{integ}.png"), w, h, img)
             series[integ] = pts
