@@ -37,28 +37,28 @@ const std::vector<IntegratorEntry>& integrator_table() {
     static const std::vector<IntegratorEntry> table = {
         {"path", "path tracing with next-event estimation and MIS (the reference)", make<PathIntegrator>,
          PathIntegrator::params, true},
-        {"light", "light tracing: light paths joined to the camera", make_plain<LightTracerIntegrator>, no_params, true},
+        {"light", "light tracing: light paths joined to the camera", make_plain<LightTracerIntegrator>, no_params, true, true},
         {"bdpt", "bidirectional path tracing with MIS over all (s, t) strategies", make<BdptIntegrator>,
-         BdptIntegrator::params, true},
+         BdptIntegrator::params, true, true},
         {"photon", "photon mapping: global and caustic maps, final gathering (biased; --spp: camera samples)",
          make<PhotonMappingIntegrator>, PhotonMappingIntegrator::params, true},
         {"ppm", "progressive photon mapping: one hit point per pixel, shrinking radii (--spp: iterations)", make_ppm,
          SppmIntegrator::params, true},
         {"sppm", "stochastic progressive photon mapping (--spp: iterations)", make_sppm, SppmIntegrator::params, true},
         {"vcm", "vertex connection and merging: BDPT's connections and photon merging under one MIS (--spp: iterations)",
-         make_vcm, VcmIntegrator::params, true},
+         make_vcm, VcmIntegrator::params, true, true},
         {"bpm", "bidirectional photon mapping: merging at every camera vertex, with MIS (--spp: iterations)", make_bpm,
-         VcmIntegrator::bpm_params, true},
+         VcmIntegrator::bpm_params, true, true},
         {"vpl", "instant radiosity: virtual point lights on light paths, summed at each camera vertex (--spp: VPL sets)",
          make<VplIntegrator>, VplIntegrator::params, true},
         {"lightcuts", "lightcuts: a light tree over VPLs and light points, refined per receiver (--spp: VPL sets)",
          make<LightcutsIntegrator>, LightcutsIntegrator::params, true},
         {"pssmlt", "primary sample space MLT over BDPT: Markov chains of whole BDPT samples (--spp: mutations per pixel)",
-         make<PssmltIntegrator>, PssmltIntegrator::params, true},
+         make<PssmltIntegrator>, PssmltIntegrator::params, true, true},
         {"mmlt", "multiplexed MLT: chains per path length that also choose the BDPT strategy (--spp: mutations per pixel)",
-         make<MmltIntegrator>, MmltIntegrator::params, true},
+         make<MmltIntegrator>, MmltIntegrator::params, true, true},
         {"erpt", "energy redistribution path tracing: BDPT samples' energy spread by short chains (--spp: mutations per pixel)",
-         make<ErptIntegrator>, ErptIntegrator::params, true},
+         make<ErptIntegrator>, ErptIntegrator::params, true, true},
         {"ao", "ambient occlusion at the first hit", make<AoIntegrator>, AoIntegrator::params, false},
         {"normals", "shading normal at the first hit, mapped to [0, 1]", make_plain<NormalsIntegrator>, no_params, false},
         {"albedo", "BSDF albedo at the first hit (emission on emitters)", make_plain<AlbedoIntegrator>, no_params, false},
@@ -70,11 +70,16 @@ const std::vector<IntegratorEntry>& integrator_table() {
 
 std::string camera_support_error(const std::string& integrator, const Camera& camera) {
     if (!camera.is_orthographic()) return {};
-    for (const char* name : {"light", "bdpt", "vcm", "bpm", "pssmlt", "mmlt", "erpt"})
-        if (integrator == name)
-            return "integrator '" + integrator + "' joins light paths to the camera, which an orthographic camera (a delta in "
-                   "direction) does not allow; use path, photon, ppm, sppm, vpl or lightcuts";
-    return {};
+    const IntegratorEntry* e = find_integrator(integrator);
+    if (!e || !e->connects_to_camera) return {};
+    // The transport integrators that can (the debug views and the cost view can too).
+    std::vector<std::string> can;
+    for (const IntegratorEntry& o : integrator_table())
+        if (!o.connects_to_camera && o.uses_max_depth && std::string_view(o.name) != "cost") can.push_back(o.name);
+    std::string list;
+    for (size_t i = 0; i < can.size(); ++i) list += (i == 0 ? "" : i + 1 == can.size() ? " or " : ", ") + can[i];
+    return "integrator '" + integrator + "' joins light paths to the camera, which an orthographic camera (a delta in "
+           "direction) does not allow; use " + list;
 }
 
 const IntegratorEntry* find_integrator(const std::string& name) {

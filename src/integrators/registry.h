@@ -17,6 +17,9 @@ struct IntegratorEntry {
     std::unique_ptr<Integrator> (*make)(const ParamSet& params);
     ParamSpec (*params)();
     bool uses_max_depth;      // reads RenderOptions::max_depth (scene "max_depth", --max-depth)
+    /// Joins light-path vertices to the lens (light tracing, BDPT's t = 1, the methods over BDPT):
+    /// it needs a camera a surface point can be connected to (camera_support_error).
+    bool connects_to_camera = false;
 };
 
 const std::vector<IntegratorEntry>& integrator_table();
@@ -24,8 +27,8 @@ const std::vector<IntegratorEntry>& integrator_table();
 const IntegratorEntry* find_integrator(const std::string& name);
 
 /// Empty when the integrator can render through this camera; else why not. Integrators that join
-/// light paths to the camera (light, bdpt, vcm, bpm, and the MLT methods over BDPT) need a camera
-/// that a surface point can be connected to, which an orthographic one is not (scene/camera.h).
+/// light paths to the camera (IntegratorEntry::connects_to_camera) need a camera that a surface
+/// point can be connected to, which an orthographic one is not (scene/camera.h).
 std::string camera_support_error(const std::string& integrator, const Camera& camera);
 
 /// Applies one `--param NAME=VALUE` override, checked against entry's declaration (the same
