@@ -37,6 +37,14 @@ class HashGrid {
     /// float, as math/vec.h's distance_squared), exactly once each. The order depends only on the
     /// points, the radius and q, never on the thread count. A non-finite q finds nothing.
     template <class F> void for_each_in_radius(const Vec3f& q, F&& visit) const;
+    /// The same points in the same order, named by their slot: the grid keeps its points sorted
+    /// by cell, slot s holding point point_index(s), so data a caller stores per slot (in slot
+    /// order) is read from memory the way the query reads the grid, cell by cell, instead of by
+    /// point index, which scatters the reads of one query across the whole point set.
+    /// visit(uint32_t slot, float squared_distance).
+    template <class F> void for_each_slot_in_radius(const Vec3f& q, F&& visit) const;
+    /// The point index held in slot s (s < size()).
+    uint32_t point_index(size_t slot) const { return points_[slot].index; }
 
     /// Bytes held by the grid: its arrays' capacity (20-24 bytes per point, and 16 more of build
     /// scratch kept for the next build) and the object itself.
@@ -80,6 +88,10 @@ class HashGrid {
 };
 
 template <class F> void HashGrid::for_each_in_radius(const Vec3f& q, F&& visit) const {
+    for_each_slot_in_radius(q, [&](uint32_t slot, float d2) { report_point(visit, points_[slot].index, d2); });
+}
+
+template <class F> void HashGrid::for_each_slot_in_radius(const Vec3f& q, F&& visit) const {
     if (points_.empty() || !is_finite(q)) return;
     int64_t first[3], last[3];
     for (int axis = 0; axis < 3; ++axis) {
@@ -113,7 +125,7 @@ template <class F> void HashGrid::for_each_in_radius(const Vec3f& q, F&& visit) 
     for (int i = 0; i < bucket_count; ++i)
         for (uint32_t s = begin[i]; s < end[i]; ++s) {
             const float d2 = distance_squared(points[s].position, q);
-            if (d2 <= radius_squared_) report_point(visit, points[s].index, d2);
+            if (d2 <= radius_squared_) visit(s, d2);
         }
 }
 

@@ -59,6 +59,17 @@ struct VcmIntegrator::State {
     std::vector<std::vector<LightVertex>> chunk_vertices;
     std::vector<uint32_t> path_first, path_count;  // path i's vertices in its chunk's vector
     std::vector<const LightVertex*> merge_vertices;  // merging: every vertex, by the grid's indices
+    // What merging reads of each vertex, in the grid's slot order (HashGrid::for_each_slot_in_radius):
+    // a query's candidates then lie side by side in memory instead of across the whole iteration's
+    // 176-byte vertices, whose cache misses took a fifth of bpm's time.
+    struct MergeRecord {
+        Vec3f wo, ng;
+        Spectrum beta;
+        vc::PartialMis mis;
+        float cont;
+        int segments;
+    };
+    std::vector<MergeRecord> merge_records;
     std::vector<Vec3f> positions;
     static constexpr int64_t paths_per_chunk = 1024;
     HashGrid grid;
@@ -203,6 +214,11 @@ void VcmIntegrator::begin_pass(const Scene& scene, const RenderOptions& options,
         });
         const auto t0 = std::chrono::steady_clock::now();
         st.grid.build(st.positions, st.radius);
+        st.merge_records.resize(st.grid.size());
+        parallel_for(0, int64_t(st.grid.size()), [&](int64_t slot) {
+            const LightVertex& v = *st.merge_vertices[st.grid.point_index(size_t(slot))];
+            st.merge_records[size_t(slot)] = {v.wo, v.hit.ng, v.beta, v.mis, v.cont, v.segments};
+        }, 4096);
         st.build_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     ++st.iterations;  // counted when begun; a dropped last pass is not in the image nor in spp
@@ -248,11 +264,11 @@ Spectrum VcmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler, 
         if (!merge_ || st.merge_vertices.empty()) return {};
         const float r2 = st.radius * st.radius;
         Spectrum sum(0.0f);
-        st.grid.for_each_in_radius(hit.p, [&](uint32_t i, float d2) {
+        st.grid.for_each_slot_in_radius(hit.p, [&](uint32_t slot, float d2) {
             if (d2 > r2) return;
-            const LightVertex& v = *st.merge_vertices[i];
+            const State::MergeRecord& v = st.merge_records[slot];
             if (segments + v.segments > ws.max_segments) return;
-            const Vec3f wi = merge_direction(bsdf, v.wo, v.hit.ng);
+            const Vec3f wi = merge_direction(bsdf, v.wo, v.ng);
             const Spectrum f = merge_f(bsdf, wo, wi);
             if (f.is_black()) return;
             const float cam_dir = bsdf.pdf(wo, wi, Transport::Radiance) * cont;
