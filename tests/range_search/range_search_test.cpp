@@ -171,6 +171,12 @@ Report compare_k_nearest(const std::vector<Vec3f>& points, const std::vector<Vec
 RadiusQuery grid_query(const HashGrid& grid) {
     return [&grid](const Vec3f& q, std::vector<uint32_t>& out) { grid.for_each_in_radius(q, [&](uint32_t i) { out.push_back(i); }); };
 }
+// The slots a query visits, named back as point indices (what VCM's per-slot records rely on).
+RadiusQuery grid_slot_query(const HashGrid& grid) {
+    return [&grid](const Vec3f& q, std::vector<uint32_t>& out) {
+        grid.for_each_slot_in_radius(q, [&](uint32_t slot, float) { out.push_back(grid.point_index(slot)); });
+    };
+}
 RadiusQuery tree_query(const PointKdTree& tree, float radius) {
     return [&tree, radius](const Vec3f& q, std::vector<uint32_t>& out) {
         tree.for_each_in_radius(q, radius, [&](uint32_t i) { out.push_back(i); });
@@ -208,6 +214,9 @@ void expect_agrees_with_brute_force(const std::vector<Vec3f>& points, uint64_t s
         const Report g = compare_radius(points, asked, radius, grid_query(grid));
         EXPECT_TRUE(g.clean()) << "hash grid: " << g.differing << " of " << g.queries << " queries differ, "
                                << g.duplicates << " duplicates; first: " << g.first;
+        const Report gs = compare_radius(points, asked, radius, grid_slot_query(grid));
+        EXPECT_TRUE(gs.clean()) << "hash grid by slot: " << gs.differing << " of " << gs.queries << " queries differ, "
+                                << gs.duplicates << " duplicates; first: " << gs.first;
         const Report t = compare_radius(points, asked, radius, tree_query(tree, radius));
         EXPECT_TRUE(t.clean()) << "kd-tree: " << t.differing << " of " << t.queries << " queries differ, "
                                << t.duplicates << " duplicates; first: " << t.first;
