@@ -33,6 +33,8 @@ class ProcessGroup {
 
 /// More than one process renders: the drivers split the work.
 inline bool distributed(const ProcessGroup* g) { return g && g->size() > 1; }
+/// True when the flag is set on any process of the group (the flag itself without one).
+inline bool any_rank(const ProcessGroup* g, bool flag) { return distributed(g) ? g->any(flag) : flag; }
 /// This process writes the results (the only one, or rank 0).
 inline bool writes_results(const ProcessGroup* g) { return !g || g->rank() == 0; }
 

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include "core/process_group.h"
 #include "integrators/integrator.h"
 
 namespace neumann {
@@ -50,6 +51,15 @@ class PassPlanner {
     int size_ = 1, last_n_ = 1;
     double last_s_ = 0;
 };
+
+/// The size of the next pass, as every render driver decides it: 0 to stop (the budget is spent,
+/// or RenderOptions::stop asked for it), -1 when Ctrl-C cancels the render, else the planner's
+/// choice. In a distributed render rank 0 decides for every rank.
+inline int decide_next_pass(const PassPlanner& planner, const RenderOptions& o, int spp_done, double elapsed_s, bool cancelled) {
+    int n = stop_requested(o, spp_done) ? 0 : planner.next(spp_done, elapsed_s);
+    if (n > 0 && cancelled) n = -1;
+    return distributed(o.group) ? o.group->broadcast(n) : n;
+}
 
 /// The progress line's numbers from samples per pixel reached so far (fractional inside a pass).
 inline RenderProgress make_progress(const RenderOptions& o, double elapsed_s, int spp_done, double spp_progress,

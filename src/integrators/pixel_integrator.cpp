@@ -53,6 +53,11 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     constexpr int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
     const int64_t tile_count = int64_t(tiles_x) * tiles_y;
+    // Film coordinates of tile t, [x0, x1) x [y0, y1); the image's are (window.x0 + x, window.y0 + y).
+    auto tile_rect = [&](int64_t t) {
+        const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
+        return CropWindow{x0, y0, std::min(x0 + tile, width), std::min(y0 + tile, height)};
+    };
     // A distributed render: rank r renders the tiles t with t % ranks == r, every sample of them,
     // so each pixel's samples are still summed by one process in one order; rank 0 applies every
     // rank's splats in the one-process order and gathers the tiles' sums at the end.
@@ -154,20 +159,13 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
     // At the end: the camera-sample sums and the integrator's per-pixel state of every tile to
     // rank 0.
     auto gather_tiles = [&]() -> bool {
-        auto rect = [&](int64_t t, int& x0, int& y0, int& x1, int& y1) {
-            x0 = int(t % tiles_x) * tile;
-            y0 = int(t / tiles_x) * tile;
-            x1 = std::min(x0 + tile, width);
-            y1 = std::min(y0 + tile, height);
-        };
         StateWriter w;
-        int x0, y0, x1, y1;
         if (rank != 0)
             for (int64_t t = rank; t < tile_count; t += ranks) {
-                rect(t, x0, y0, x1, y1);
+                const CropWindow r = tile_rect(t);
                 w.put(t);
-                film.export_rect(w, x0, y0, x1, y1);
-                save_pixel_state(w, x0, y0, x1, y1);
+                film.export_rect(w, r.x0, r.y0, r.x1, r.y1);
+                save_pixel_state(w, r.x0, r.y0, r.x1, r.y1);
             }
         const std::vector<std::string> parts = group->gather(w.bytes());
         for (size_t from = 1; from < parts.size(); ++from) {
@@ -175,18 +173,16 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             while (!r.at_end()) {
                 const int64_t t = r.get<int64_t>();
                 if (!r.ok() || t < 0 || t >= tile_count || t % ranks != int64_t(from)) return false;
-                rect(t, x0, y0, x1, y1);
-                if (!film.import_rect(r, x0, y0, x1, y1) || !load_pixel_state(r, x0, y0, x1, y1) || !r.ok()) return false;
+                const CropWindow b = tile_rect(t);
+                if (!film.import_rect(r, b.x0, b.y0, b.x1, b.y1) || !load_pixel_state(r, b.x0, b.y0, b.x1, b.y1) || !r.ok())
+                    return false;
             }
         }
         return true;
     };
 
     for (;;) {
-        int n = stop_requested(options, spp_done) ? 0 : planner.next(spp_done, elapsed());
-        if (n > 0 && cancelled()) n = -1;
-        // Rank 0 decides every pass (the time budget, Ctrl-C, the preview's stop); -1: cancelled.
-        if (group) n = group->broadcast(n);
+        const int n = decide_next_pass(planner, options, spp_done, elapsed(), cancelled());
         if (n == 0) break;
         if (n < 0) { result.cancelled = true; break; }
         const int first = spp_done;
@@ -206,9 +202,8 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
         int64_t applied = 0;
         auto render_tile = [&](int64_t t) {
             PathCounters& c = counters[size_t(this_thread_index())];
-            // Film coordinates of the tile; the image's are (window.x0 + x, window.y0 + y).
-            const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
-            const int x1 = std::min(x0 + tile, width), y1 = std::min(y0 + tile, height);
+            const CropWindow rect = tile_rect(t);
+            const int x0 = rect.x0, y0 = rect.y0, x1 = rect.x1, y1 = rect.y1;
             SplatRecorder& rec = splats[size_t(t)];
             rec.begin(window, (x1 - x0) * (y1 - y0), n, options.clamp);
             film.save_rect(x0, y0, x1, y1);
@@ -274,14 +269,14 @@ RenderResult PixelIntegrator::render(const Scene& scene, const RenderOptions& op
             }
         });
         // A pass interrupted on any rank is dropped on all.
-        const bool dropped = group ? group->any(interrupted.load()) : interrupted.load();
+        const bool dropped = any_rank(group, interrupted.load());
         if (dropped) {
             // Leave the films as the last finished pass left them.
             for (int64_t t = 0; t < tile_count; ++t) {
                 splats[size_t(t)].release();
                 if (!touched[size_t(t)]) continue;
-                const int x0 = int(t % tiles_x) * tile, y0 = int(t / tiles_x) * tile;
-                film.restore_rect(x0, y0, std::min(x0 + tile, width), std::min(y0 + tile, height));
+                const CropWindow r = tile_rect(t);
+                film.restore_rect(r.x0, r.y0, r.x1, r.y1);
             }
             for (Film* f : films) f->restore_splats();
             result.cancelled = true;

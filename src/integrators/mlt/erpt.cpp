@@ -56,7 +56,7 @@ RenderResult ErptIntegrator::render(const Scene& scene, const RenderOptions& opt
         }
     });
     // Every rank of a distributed render estimates the deposit: all stop if any was interrupted.
-    if (distributed(options.group) ? options.group->any(stop.load()) : stop.load()) {
+    if (any_rank(options.group, stop.load())) {
         RenderResult r;
         r.cancelled = true;
         const CropWindow w = render_window(options.crop, scene.camera.width(), scene.camera.height());

@@ -204,7 +204,7 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
             }
         });
         // Every rank of a distributed render runs the bootstrap: all stop if any was interrupted.
-        if (distributed(options.group) ? options.group->any(interrupted.load()) : interrupted.load()) {
+        if (any_rank(options.group, interrupted.load())) {
             result.cancelled = true;
             result.image = Image(window.width(), window.height());
             result.seconds = elapsed();
@@ -342,10 +342,7 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
     if (C == 0) spp_done = planner.unbounded() ? 1 : planner.target();  // nothing to see: a black image
     std::vector<std::vector<int64_t>> saved;
     while (C > 0) {
-        int n = stop_requested(options, spp_done) ? 0 : planner.next(spp_done, elapsed());
-        if (n > 0 && cancelled()) n = -1;
-        // Rank 0 decides every pass (the time budget, Ctrl-C, the preview's stop); -1: cancelled.
-        if (group) n = group->broadcast(n);
+        const int n = decide_next_pass(planner, options, spp_done, elapsed(), cancelled());
         if (n == 0) break;
         if (n < 0) { result.cancelled = true; break; }
         const auto pass_start = clock::now();
@@ -400,7 +397,7 @@ RenderResult MarkovChainIntegrator::render(const Scene& scene, const RenderOptio
             }
         });
         // A pass interrupted on any rank is dropped on all.
-        if (group ? group->any(interrupted.load()) : interrupted.load()) {
+        if (any_rank(group, interrupted.load())) {
             if (options.cancel) {
                 sums = std::move(saved);
                 for (Chain& ch : chains) {
