@@ -6,8 +6,10 @@ an error-vs-time plot (SVG) to docs/bdpt/. Standard library only.
 Usage: bench/transport_caustic.py [--build build] [--threads 2] [--resolution 96x96]
          [--times 2,4,8] [--ref-integrator bdpt] [--ref-time 150] [--max-depth 8]
          [--scene scenes/caustic.json] [--integrators path,light,bdpt] [--name caustic] [--out docs/bdpt]
+         [--seeds 1]
 The reference is rendered with --ref-integrator for --ref-time seconds and a different seed;
-its own relative MSE is estimated from its two halves (two renders of ref-time/2 each)."""
+its own relative MSE is estimated from its two halves (two renders of ref-time/2 each). With
+--seeds N every point is the mean relMSE of N renders with different seeds (and their range)."""
 import argparse, array, json, math, os, struct, subprocess, sys, tempfile, zlib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -84,7 +86,8 @@ def write_svg(path, series, title):
     y0, y1 = math.floor(math.log10(min(ys))), math.ceil(math.log10(max(ys)))
     px = lambda t: L + (math.log10(t) - x0) / (x1 - x0) * (W - L - R)
     py = lambda e: H - B - (math.log10(e) - y0) / (y1 - y0) * (H - B - T)
-    colours = {"path": "#d62728", "light": "#2ca02c", "bdpt": "#1f77b4"}
+    colours = {"path": "#d62728", "light": "#2ca02c", "bdpt": "#1f77b4", "pssmlt": "#9467bd", "mmlt": "#ff7f0e",
+               "erpt": "#8c564b", "sppm": "#17becf", "vcm": "#e377c2"}
     out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="12">',
            f'<rect width="{W}" height="{H}" fill="white"/>',
            f'<text x="{W / 2}" y="18" text-anchor="middle">{title}</text>',
@@ -124,6 +127,8 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "docs", "bdpt"))
     ap.add_argument("--integrators", default="path,light,bdpt", help="compared at equal time")
     ap.add_argument("--name", default="caustic", help="prefix of the images and the plot written to --out")
+    ap.add_argument("--seeds", type=int, default=1,
+                    help="renders per integrator and time, each with its own seed; the relMSE is their mean")
     ap.add_argument("--worst-pixels", type=int, default=10,
                     help="also print the share of each relMSE held by this many worst pixels")
     a = ap.parse_args()
@@ -144,13 +149,24 @@ def main():
         for integ in a.integrators.split(","):
             pts = []
             for t in times:
-                (_, _, img), st = render(exe, a.scene, integ, t, 7, a, os.path.join(d, f"{integ}_{t}.pfm"))
-                e = rel_mse(img, ref)
-                pts.append((st["seconds"], e))
-                share = worst_pixels_share(img, ref, a.worst_pixels)
-                print(f"{integ:<10} {st['seconds']:>7.2f} {st['spp']:>6} {e:>10.3e} {100 * share:>11.0f}%")
-                if t == times[-1]:
-                    write_png(os.path.join(a.out, f"{a.name}_{integ}.png"), w, h, img)
+                errs, shares, spps, secs, acc = [], [], [], [], []
+                for k in range(a.seeds):
+                    (_, _, img), st = render(exe, a.scene, integ, t, 7 + k, a, os.path.join(d, f"{integ}_{t}.pfm"))
+                    errs.append(rel_mse(img, ref))
+                    shares.append(worst_pixels_share(img, ref, a.worst_pixels))
+                    spps.append(st["spp"])
+                    secs.append(st["seconds"])
+                    # The Metropolis methods' acceptance rates, where --stats has them.
+                    acc.append([st.get(f"acceptance_{m}") for m in ("small", "large")])
+                    if t == times[-1] and k == 0:
+                        write_png(os.path.join(a.out, f"{a.name}_{integ}.png"), w, h, img)
+                e = sum(errs) / len(errs)
+                pts.append((sum(secs) / len(secs), e))
+                spread = f" ({min(errs):.2e}..{max(errs):.2e})" if len(errs) > 1 else ""
+                accept = "".join(f"  accept {m} {sum(x[i] for x in acc) / len(acc):.3f}"
+                                 for i, m in enumerate(("small", "large")) if acc[0][i] is not None)
+                print(f"{integ:<10} {pts[-1][0]:>7.2f} {sum(spps) // len(spps):>6} {e:>10.3e} "
+                      f"{100 * sum(shares) / len(shares):>11.0f}%{spread}{accept}")
             series[integ] = pts
         write_png(os.path.join(a.out, f"{a.name}_reference.png"), w, h, ref)
     write_svg(os.path.join(a.out, f"{a.name}_error.svg"), series,
