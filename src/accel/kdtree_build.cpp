@@ -24,7 +24,7 @@ namespace {
 constexpr float k_traversal_cost = 1.0f;
 constexpr float k_block_cost = 0.08f;
 constexpr float k_empty_bonus = 0.8f;      // lambda of eq. 4: cutting off empty space is cheaper
-constexpr size_t k_parallel_build = 8192;  // subtrees at least this large are built as tasks
+constexpr size_t k_parallel_kd_build = 8192;  // subtrees at least this large are built as tasks
 constexpr size_t k_parallel_axes = 32768;  // nodes at least this large sweep/filter the 3 axes as tasks
 
 inline float leaf_blocks(size_t n) { return float((n + k_block_width - 1) / k_block_width); }
@@ -209,7 +209,7 @@ class KdBuilder {
         int dl = depth, dr = depth;
         auto build_l = [&] { node->kid[0] = build(std::move(left), std::move(ev_l), vl, depth + 1, dl); };
         auto build_r = [&] { node->kid[1] = build(std::move(right), std::move(ev_r), vr, depth + 1, dr); };
-        if (n >= k_parallel_build) parallel_invoke(build_l, build_r);
+        if (n >= k_parallel_kd_build) parallel_invoke(build_l, build_r);
         else { build_l(); build_r(); }
         depth_out = std::max({depth_out, dl, dr});
         return node;

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "app/atomic_file.h"
+#include "app/fatal_error.h"
 #include "app/error_log.h"
 #include "app/html_report.h"
 #include "app/render_command.h"
@@ -27,7 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void print_error(const std::string& msg) { std::fprintf(stderr, "neumann: error: %s\n", msg.c_str()); }
 
 std::vector<std::string> split(const std::string& s, char sep) {
     std::vector<std::string> out;

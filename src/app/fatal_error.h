@@ -1,6 +1,7 @@
 // What the user sees when an exception reaches main: one "neumann: error: ..." line and exit code 1
 // (like a failed write), never std::terminate's abort and core dump.
 #pragma once
+#include <cstdio>
 #include <exception>
 #include <new>
 #include <string>
@@ -11,6 +12,9 @@ struct FatalError {
     std::string message;  // the whole line, without the newline
     int exit_code = 1;
 };
+
+/// Prints "neumann: error: msg" on stderr: the form of every command-line error.
+inline void print_error(const std::string& msg) { std::fprintf(stderr, "neumann: error: %s\n", msg.c_str()); }
 
 /// Describes the exception e (std::bad_alloc, any std::exception, or anything else thrown).
 inline FatalError describe_exception(const std::exception_ptr& e) {

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "app/checkpoint_file.h"
+#include "app/fatal_error.h"
 #include "app/live_preview.h"
 #include "app/progress_bar.h"
 #include "app/render_observers.h"
@@ -36,7 +37,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void print_error(const std::string& msg) { std::fprintf(stderr, "neumann: error: %s\n", msg.c_str()); }
 
 std::string lower_extension(const std::string& path) {
     std::string ext = fs::path(path).extension().string();

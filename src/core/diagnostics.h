@@ -15,6 +15,12 @@ struct SourceLoc {
     std::string to_string() const;  // "file:line:col" (parts omitted when unknown)
 };
 
+/// Locations in one file, for loaders that report line and column as they read.
+struct FileLocator {
+    const std::string& file;
+    SourceLoc at(uint32_t line, uint32_t col = 0) const { return SourceLoc{file, line, col, {}}; }
+};
+
 enum class Severity { Error, Warning, Note };
 
 class Diagnostics {

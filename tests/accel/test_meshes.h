@@ -141,8 +141,6 @@ inline bool read_obj(const std::string& path, Mesh& m) {
     return !m.indices.empty();
 }
 
-inline std::string scenes_dir() { return shared_scenes_dir(); }
-
 /// Rays for agreement tests: half from random points of the enlarged box in random directions,
 /// half aimed from outside at random points on random triangles (mostly hits).
 inline std::vector<Ray> random_rays(const Mesh& m, size_t n, uint64_t seed) {

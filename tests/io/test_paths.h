@@ -10,9 +10,6 @@
 
 namespace neumann::test {
 
-/// NEU_SCENES_DIR, or <source dir>/../shared/scenes.
-inline std::string scenes_dir() { return shared_scenes_dir(); }
-
 /// A fresh folder for one test's files, removed by the destructor.
 class ScratchDir {
   public:

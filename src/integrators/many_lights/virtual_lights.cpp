@@ -20,7 +20,7 @@ bool parse_direct_light(const std::string& name, DirectLight& out) {
 
 namespace {
 
-constexpr int64_t paths_per_chunk = 2048;
+constexpr int64_t vpl_paths_per_chunk = 2048;
 
 struct ChunkLights {
     std::vector<VirtualLight> lights;
@@ -188,7 +188,7 @@ void store_light_points(const Scene& scene, const VirtualLightTracing& opt, std:
 
 void trace_virtual_lights(const Scene& scene, const VirtualLightTracing& opt, VirtualLightSet& out) {
     const int64_t paths = std::max<int64_t>(opt.paths, 0);
-    const int64_t chunks = opt.max_events >= 0 ? (paths + paths_per_chunk - 1) / paths_per_chunk : 0;
+    const int64_t chunks = opt.max_events >= 0 ? (paths + vpl_paths_per_chunk - 1) / vpl_paths_per_chunk : 0;
     const bool trace = opt.direct == DirectLight::Origins || opt.max_events >= 1;
     std::vector<ChunkLights> per_chunk(size_t(trace ? chunks : 0));
     const double inv_n = paths > 0 ? 1.0 / double(paths) : 0.0;
@@ -196,8 +196,8 @@ void trace_virtual_lights(const Scene& scene, const VirtualLightTracing& opt, Vi
         // The driver drops a pass interrupted here, as it drops one interrupted in its pixels.
         if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) return;
         ChunkLights& ch = per_chunk[size_t(c)];
-        const int64_t end = std::min(paths, (c + 1) * paths_per_chunk);
-        for (int64_t i = c * paths_per_chunk; i < end; ++i) trace_path(scene, opt, i, inv_n, ch);
+        const int64_t end = std::min(paths, (c + 1) * vpl_paths_per_chunk);
+        for (int64_t i = c * vpl_paths_per_chunk; i < end; ++i) trace_path(scene, opt, i, inv_n, ch);
     });
     std::vector<VirtualLight> points;
     if (opt.direct == DirectLight::Points && opt.max_events >= 0) store_light_points(scene, opt, points);

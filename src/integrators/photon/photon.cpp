@@ -11,7 +11,7 @@ namespace neumann {
 
 namespace {
 
-constexpr int64_t paths_per_chunk = 4096;
+constexpr int64_t photon_paths_per_chunk = 4096;
 
 /// One light path; appends its photons to out.
 void trace_path(const Scene& scene, const PhotonTracing& opt, int64_t path, std::vector<Photon>& out, uint64_t& rays) {
@@ -53,16 +53,16 @@ void trace_path(const Scene& scene, const PhotonTracing& opt, int64_t path, std:
 }  // namespace
 
 void trace_photons(const Scene& scene, const PhotonTracing& opt, PhotonSet& out) {
-    const int64_t chunks = (opt.paths + paths_per_chunk - 1) / paths_per_chunk;
+    const int64_t chunks = (opt.paths + photon_paths_per_chunk - 1) / photon_paths_per_chunk;
     std::vector<std::vector<Photon>> per_chunk(static_cast<size_t>(std::max<int64_t>(chunks, 0)));
     std::vector<uint64_t> chunk_rays(per_chunk.size(), 0);
     parallel_for(0, chunks, [&](int64_t c) {
         // The driver drops a pass interrupted here, as it drops one interrupted in its pixels.
         if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) return;
         std::vector<Photon>& v = per_chunk[size_t(c)];
-        v.reserve(size_t(paths_per_chunk) * 2);
-        const int64_t end = std::min(opt.paths, (c + 1) * paths_per_chunk);
-        for (int64_t i = c * paths_per_chunk; i < end; ++i) trace_path(scene, opt, i, v, chunk_rays[size_t(c)]);
+        v.reserve(size_t(photon_paths_per_chunk) * 2);
+        const int64_t end = std::min(opt.paths, (c + 1) * photon_paths_per_chunk);
+        for (int64_t i = c * photon_paths_per_chunk; i < end; ++i) trace_path(scene, opt, i, v, chunk_rays[size_t(c)]);
     });
     size_t total = 0;
     for (const auto& v : per_chunk) total += v.size();

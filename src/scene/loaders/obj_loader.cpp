@@ -17,12 +17,6 @@ using detail::Tokenizer;
 
 namespace {
 
-// Location helper bound to one file.
-struct Where {
-    const std::string& file;
-    SourceLoc at(uint32_t line, uint32_t col = 0) const { return SourceLoc{file, line, col, {}}; }
-};
-
 std::string quoted(std::string_view s) {
     std::string r;
     r.reserve(s.size() + 2);
@@ -33,7 +27,7 @@ std::string quoted(std::string_view s) {
 }
 
 // Reads up to n floats from the tokenizer; returns how many were read, -1 after an error.
-int read_floats(Tokenizer& tk, float* out, int n_min, int n_max, std::string_view stmt, const Where& w,
+int read_floats(Tokenizer& tk, float* out, int n_min, int n_max, std::string_view stmt, const FileLocator& w,
                 uint32_t line, Diagnostics& diag, bool finite_message_is_vertex) {
     int n = 0;
     for (; n < n_max; ++n) {
@@ -89,7 +83,7 @@ bool is_number(std::string_view s) {
 // -o/-s/-bm are applied; options with no visible effect on a filtered lookup are skipped quietly;
 // the others are warned about once per file (through warn).
 template <class Warn>
-void read_map(Tokenizer& tk, const Token& key, bool is_bump, const std::string& texture_dir, const Where& w,
+void read_map(Tokenizer& tk, const Token& key, bool is_bump, const std::string& texture_dir, const FileLocator& w,
               uint32_t ln, ObjTexture& out, Diagnostics& diag, Warn&& warn) {
     ObjTexture tex;
     tex.loc = w.at(ln, key.column);
@@ -166,7 +160,7 @@ void read_map(Tokenizer& tk, const Token& key, bool is_bump, const std::string& 
 
 bool parse_mtl(std::string_view text, const std::string& name, const std::string& texture_dir,
                std::vector<ObjMaterial>& materials, Diagnostics& diag) {
-    const Where w{name};
+    const FileLocator w{name};
     const int errors_before = diag.error_count();
     detail::LineReader lines(text);
     std::string_view raw;
@@ -267,7 +261,7 @@ bool parse_mtl(std::string_view text, const std::string& name, const std::string
 
 std::optional<ObjLoadResult> load_obj_from_string(std::string_view text, const std::string& name,
                                                   Diagnostics& diag, const std::string& base_dir) {
-    const Where w{name};
+    const FileLocator w{name};
     const int errors_before = diag.error_count();
     std::vector<Vec3f> positions, normals;
     std::vector<Vec2f> uvs;

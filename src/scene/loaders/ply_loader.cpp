@@ -60,11 +60,6 @@ enum class Format { Ascii, BinaryLE, BinaryBE };
 // What the record walker does with each property of the vertex and face elements.
 enum class Role : uint8_t { Skip, X, Y, Z, NX, NY, NZ, U, V, FaceIndices };
 
-struct Where {
-    const std::string& file;
-    SourceLoc at(uint32_t line, uint32_t col = 0) const { return SourceLoc{file, line, col, {}}; }
-};
-
 // Reads whitespace-separated numbers; records the line and column of the last token for messages.
 class AsciiReader {
   public:
@@ -191,15 +186,15 @@ struct Body {
 };
 
 // Location of the value just read, for messages: ascii data line:col, or the binary byte offset.
-SourceLoc where_now(const Where& w, const AsciiReader& r) { return w.at(r.line(), r.column()); }
-template <bool B> SourceLoc where_now(const Where& w, const BinaryReader<B>&) { return w.at(0); }
+SourceLoc where_now(const FileLocator& w, const AsciiReader& r) { return w.at(r.line(), r.column()); }
+template <bool B> SourceLoc where_now(const FileLocator& w, const BinaryReader<B>&) { return w.at(0); }
 std::string offset_note(const AsciiReader&) { return ""; }
 template <bool B> std::string offset_note(const BinaryReader<B>& r) {
     return " at byte offset " + std::to_string(r.offset());
 }
 
 template <class Reader>
-bool read_body(Reader& r, const Body& body, const Where& w, TriangleMesh& mesh, Diagnostics& diag) {
+bool read_body(Reader& r, const Body& body, const FileLocator& w, TriangleMesh& mesh, Diagnostics& diag) {
     std::string what;
     const uint64_t vertex_count = body.vertex_element >= 0 ? body.elements[size_t(body.vertex_element)].count : 0;
     std::vector<uint32_t> poly;
@@ -290,7 +285,7 @@ bool read_body(Reader& r, const Body& body, const Where& w, TriangleMesh& mesh, 
 }  // namespace
 
 std::optional<TriangleMesh> load_ply_from_memory(std::string_view bytes, const std::string& name, Diagnostics& diag) {
-    const Where w{name};
+    const FileLocator w{name};
     detail::LineReader lines(bytes);
     std::string_view line;
     if (!lines.next(line) || line != "ply") {

@@ -9,7 +9,7 @@ namespace neumann {
 
 namespace {
 
-LoadedScene import(const std::string* path, std::string_view text, const std::string& name, const std::string& base_dir,
+LoadedScene import_mitsuba(const std::string* path, std::string_view text, const std::string& name, const std::string& base_dir,
                    Diagnostics& diag, const SceneLoadOptions& options) {
     LoadedScene out;
     auto scene = std::make_unique<Scene>();
@@ -28,12 +28,12 @@ LoadedScene import(const std::string* path, std::string_view text, const std::st
 }  // namespace
 
 LoadedScene load_mitsuba_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options) {
-    return import(&path, {}, path, "", diag, options);
+    return import_mitsuba(&path, {}, path, "", diag, options);
 }
 
 LoadedScene load_mitsuba_scene_from_string(std::string_view text, const std::string& name, const std::string& base_dir,
                                            Diagnostics& diag, const SceneLoadOptions& options) {
-    return import(nullptr, text, name, base_dir, diag, options);
+    return import_mitsuba(nullptr, text, name, base_dir, diag, options);
 }
 
 }  // namespace neumann

@@ -12,8 +12,6 @@ namespace neumann::pbrt {
 
 namespace {
 
-std::string fmt(double d) { return ParamSetFormat::number(d); }
-
 /// Clarberg's equal-area mapping of the unit sphere onto [0, 1]^2 ("Fast Equal-Area Mapping of
 /// the (Hemi)Sphere using SIMD", JGT 13(3), 2008): +z at the centre, -z at the corners. pbrt-v4
 /// stores environment maps this way.

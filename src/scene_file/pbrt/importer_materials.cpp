@@ -12,8 +12,6 @@ namespace neumann::pbrt {
 
 namespace {
 
-std::string fmt(double d) { return ParamSetFormat::number(d); }
-
 }  // namespace
 
 int load_texture_image(Scene& scene, std::map<std::string, int>& cache, const std::string& path, bool srgb,

@@ -9,8 +9,6 @@ namespace neumann::pbrt {
 
 namespace {
 
-std::string fmt(double d) { return ParamSetFormat::number(d); }
-
 IntegratorParamEntry integrator_entry(const std::string& name, double value, const Param& from) {
     IntegratorParamEntry e;
     e.name = name;

@@ -12,8 +12,6 @@ namespace neumann::pbrt {
 
 namespace {
 
-std::string fmt(double d) { return ParamSetFormat::number(d); }
-
 TriangleMesh disk_mesh(float radius, float height, int segments) {
     TriangleMesh m;
     m.positions.push_back({0, 0, height});

@@ -53,6 +53,7 @@ class ParamSet {
 
 /// Numbers as messages print them.
 struct ParamSetFormat { static std::string number(double d); };
+inline std::string fmt(double d) { return ParamSetFormat::number(d); }
 
 /// Parses "type name" value pairs after a directive until the next token that cannot start one.
 /// Errors (a malformed declaration, a missing ']', values of the wrong kind) go to diag.

@@ -10,7 +10,7 @@ namespace neumann {
 
 namespace {
 
-LoadedScene import(const std::string* path, std::string_view text, const std::string& name, const std::string& base_dir,
+LoadedScene import_pbrt(const std::string* path, std::string_view text, const std::string& name, const std::string& base_dir,
                    Diagnostics& diag, const SceneLoadOptions& options) {
     LoadedScene out;
     auto scene = std::make_unique<Scene>();
@@ -28,12 +28,12 @@ LoadedScene import(const std::string* path, std::string_view text, const std::st
 }  // namespace
 
 LoadedScene load_pbrt_scene(const std::string& path, Diagnostics& diag, const SceneLoadOptions& options) {
-    return import(&path, {}, path, std::filesystem::path(path).parent_path().string(), diag, options);
+    return import_pbrt(&path, {}, path, std::filesystem::path(path).parent_path().string(), diag, options);
 }
 
 LoadedScene load_pbrt_scene_from_string(std::string_view text, const std::string& name, const std::string& base_dir,
                                         Diagnostics& diag, const SceneLoadOptions& options) {
-    return import(nullptr, text, name, base_dir, diag, options);
+    return import_pbrt(nullptr, text, name, base_dir, diag, options);
 }
 
 }  // namespace neumann
