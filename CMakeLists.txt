@@ -12,6 +12,12 @@ endif()
 option(NEU_ENABLE_EMBREE "Build the Embree adapter (yardstick and backend)" ON)
 option(NEU_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NEU_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Batches of source files compiled as one (a unity build): the headers are parsed once per batch.
+# The tests are batched by default; the libraries and the app only on request (the test command's
+# sanitizer build asks), so that the optimised renderer's inlining never depends on the batching.
+option(NEU_UNITY_TESTS "Compile each test binary's files in batches of NEU_UNITY_BATCH" ON)
+option(NEU_UNITY_BUILD "Compile the libraries' and the app's files in batches too" OFF)
+set(NEU_UNITY_BATCH 8 CACHE STRING "Files per batch of a unity build (0: a whole target in one)")
 option(NEU_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(NEUMANN_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only; implies ASan + UBSan)" OFF)
 option(NEU_ENABLE_MPI "Build distributed rendering (mpirun -np N neumann render) when MPI is found" ON)

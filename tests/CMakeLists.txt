@@ -2,6 +2,19 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test files whose file-local helpers (the closed sphere's series, a scene string, errors_of)
+# share their names with another file's in the same folder: compiled on their own, outside the
+# unity batches (NEU_UNITY_TESTS). A new clash shows as a redefinition error in a build.
+set(NEU_TESTS_OUTSIDE_BATCHES
+  app/convergence_test.cpp
+  integrators/bdpt_strategies_test.cpp integrators/determinism_test.cpp integrators/film_outputs_test.cpp
+  integrators/mlt_test.cpp integrators/photon_test.cpp integrators/vcm_test.cpp
+  scene/self_intersection_test.cpp
+  scene_import/mitsuba_errors_test.cpp scene_import/mitsuba_import_test.cpp
+  scene_import/pbrt_errors_test.cpp scene_import/pbrt_import_test.cpp)
+list(TRANSFORM NEU_TESTS_OUTSIDE_BATCHES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+set_source_files_properties(${NEU_TESTS_OUTSIDE_BATCHES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
 function(neu_add_test_folder folder layer)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
   if(NOT srcs)
@@ -9,6 +22,13 @@ function(neu_add_test_folder folder layer)
   endif()
   set(target test_${folder})
   add_executable(${target} ${srcs})
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ${NEU_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${NEU_UNITY_BATCH})
+  if(NEU_UNITY_TESTS)
+    # In a batch every test file is an included file, so GCC would warn that each fixture in an
+    # anonymous namespace is the base of a test class "defined in a header"; and GCC 12's inlining
+    # across a batch gives false -Wstringop-overflow reports inside std::vector::insert.
+    target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage -Wno-stringop-overflow>)
+  endif()
   target_link_libraries(${target} PRIVATE ${layer} neumann_warnings GTest::gtest GTest::gtest_main)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE

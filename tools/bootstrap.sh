@@ -53,9 +53,10 @@ case "$mode" in
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
       san_dir="${NEU_SANITIZE_BUILD_DIR:-build-asan}"
-      echo "== building with AddressSanitizer and UndefinedBehaviorSanitizer ($san_dir, -O1)"
+      # In unity batches (CMakeLists.txt): this build's speed does not matter, its compile time does.
+      echo "== building with AddressSanitizer and UndefinedBehaviorSanitizer ($san_dir, -O1, unity batches)"
       cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-        -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF >/dev/null
+        -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF -DNEU_UNITY_BUILD=ON >/dev/null
       cmake --build "$san_dir" -j "$jobs"
       echo "== running the test suite under the sanitizers (any report fails it)"
       # The long statistical estimates (the photon, VCM, many-light and Metropolis integrators, the
