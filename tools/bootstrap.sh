@@ -53,10 +53,11 @@ case "$mode" in
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
       san_dir="${NEU_SANITIZE_BUILD_DIR:-build-asan}"
-      # In unity batches (CMakeLists.txt): this build's speed does not matter, its compile time does.
+      # In unity batches, and the tests' own code at -O0 (CMakeLists.txt, tests/CMakeLists.txt):
+      # this build's compile time matters more than its speed.
       echo "== building with AddressSanitizer and UndefinedBehaviorSanitizer ($san_dir, -O1, unity batches)"
       cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
-        -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF -DNEU_UNITY_BUILD=ON >/dev/null
+        -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF -DNEU_UNITY_BUILD=ON -DNEU_TEST_COMPILE_OPTIONS=-O0 >/dev/null
       cmake --build "$san_dir" -j "$jobs"
       echo "== running the test suite under the sanitizers (any report fails it)"
       # The long statistical estimates (the photon, VCM, many-light and Metropolis integrators, the
