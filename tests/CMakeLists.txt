@@ -17,8 +17,10 @@ set_source_files_properties(${NEU_TESTS_OUTSIDE_BATCHES} PROPERTIES SKIP_UNITY_B
 
 # Extra compile options for the test binaries only. The test command's sanitizer build gives -O0:
 # the tests' own code compiles three times faster there, and the renders they run are library code,
-# still at that build's -O1.
+# still at that build's -O1. Not for the folders whose tests do their heavy work in their own code
+# (brute-force references, chi-square histograms): at -O0 those ran twice as long as they saved.
 set(NEU_TEST_COMPILE_OPTIONS "" CACHE STRING "Extra compile options for the test binaries (a ;-list)")
+set(NEU_TESTS_DOING_OWN_WORK accel lights materials range_search samplers)
 
 function(neu_add_test_folder folder layer)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -28,7 +30,9 @@ function(neu_add_test_folder folder layer)
   set(target test_${folder})
   add_executable(${target} ${srcs})
   set_target_properties(${target} PROPERTIES UNITY_BUILD ${NEU_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE ${NEU_UNITY_BATCH})
-  target_compile_options(${target} PRIVATE ${NEU_TEST_COMPILE_OPTIONS})
+  if(NOT folder IN_LIST NEU_TESTS_DOING_OWN_WORK)
+    target_compile_options(${target} PRIVATE ${NEU_TEST_COMPILE_OPTIONS})
+  endif()
   if(NEU_UNITY_TESTS)
     # In a batch every test file is an included file, so GCC would warn that each fixture in an
     # anonymous namespace is the base of a test class "defined in a header"; and GCC 12's inlining

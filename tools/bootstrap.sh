@@ -61,12 +61,13 @@ case "$mode" in
       cmake --build "$san_dir" -j "$jobs"
       echo "== running the test suite under the sanitizers (any report fails it)"
       # The long statistical estimates (the photon, VCM, many-light and Metropolis integrators, the
-      # block-by-block BDPT and light-tracing agreements; minutes at
+      # block-by-block BDPT and light-tracing agreements, the importers' region-by-region Cornell
+      # boxes; minutes at
       # -O1 with ASan) are left to the optimised run above; their code runs here all the same, in
       # the bit-identity, Ctrl-C and command-line tests of every integrator.
       ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         ctest --test-dir "$san_dir" --output-on-failure -j "$jobs" --timeout 1800 \
-          -E '^integrators\.((PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens|BdptStrategies)\.|Agreement\.(LightTracerMatchesPathTracerWhereItCanSee|BdptMatchesPathTracerEverywhere)$)'
+          -E '^(integrators\.((PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens|BdptStrategies)\.|Agreement\.(LightTracerMatchesPathTracerWhereItCanSee|BdptMatchesPathTracerEverywhere)$)|scene_import\.[A-Za-z]+Import\.CornellBoxMatchesTheJsonVersionRegionByRegion$)'
 
     fi
     ;;
