@@ -37,6 +37,8 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
     const __m256 tmin8 = _mm256_set1_ps(ray.tmin);
     const __m256 scale8 = _mm256_set1_ps(k_tfar_scale);
     float tmax = ray.tmax;
+    // Boxes are culled against tmax widened by the slack, set again whenever a hit narrows tmax.
+    __m256 tmax8 = _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack);
     bool found = false;
     Entry stack[k_bvh8_stack];
     int sp = 0;
@@ -50,7 +52,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             __m256 tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[nz]), oz), iz), tmin8);
             tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[ny]), oy), iy), tn);
             tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[nx]), ox), ix), tn);
-            __m256 tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fz]), oz), iz), _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack));
+            __m256 tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fz]), oz), iz), tmax8);
             tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fy]), oy), iy), tf);
             tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fx]), ox), ix), tf);
             unsigned mask = unsigned(_mm256_movemask_ps(_mm256_cmp_ps(tn, _mm256_mul_ps(tf, scale8), _CMP_LE_OQ)));
@@ -71,8 +73,22 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 cur = n.child[first];
                 continue;
             } else {
+                // Two children, the most common case: the farther onto the stack, the nearer
+                // next, without the round trip through the stack (a tie goes to the later lane,
+                // as in the insertion sort below).
+                const int i0 = __builtin_ctz(mask);
+                const unsigned rest = mask & (mask - 1);
+                if ((rest & (rest - 1)) == 0) {
+                    const int i1 = __builtin_ctz(rest);
+                    const int32_t c0 = n.child[i0], c1 = n.child[i1];
+                    const float t0 = td[i0], t1 = td[i1];
+                    const bool first_nearer = t0 < t1;
+                    stack[sp++] = first_nearer ? Entry{c1, t1} : Entry{c0, t0};
+                    cur = first_nearer ? c0 : c1;
+                    continue;
+                }
                 // Push in decreasing distance so the nearest is popped next; insertion sort on the
-                // stack top, typically two to four entries.
+                // stack top, typically three or four entries.
                 const int base = sp;
                 for (; mask; mask &= mask - 1) {
                     const int i = __builtin_ctz(mask);
@@ -93,14 +109,15 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 if (intersect_block_avx2<AnyHit>(bvh.blocks[first + b], shear8, ray.tmin, tmax, hit)) {
                     if constexpr (AnyHit) return true;
                     found = true;
+                    tmax8 = _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack);
                 }
             }
         }
     pop:
-        for (;;) {
+        for (const float cull = (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale;;) {
             if (sp == 0) return found;
             const Entry e = stack[--sp];
-            if (AnyHit || e.t <= (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale) { cur = e.node; break; }
+            if (AnyHit || e.t <= cull) { cur = e.node; break; }
         }
     }
 }
