@@ -59,9 +59,9 @@ Vec3f mapped_shading_normal(const Material& m, const std::vector<Texture>& textu
         const TextureRef& ref = m.bump_texture;
         const Vec2f st = ref.map(uv);
         const float ds = 0.5f / float(std::max(tex.image.width, 1)), dt = 0.5f / float(std::max(tex.image.height, 1));
-        auto h = [&](float s, float t) { return tex.lookup(Vec2f(s, t)).luminance(); };
-        const float dd_du = m.bump_scale * (h(st.x + ds, st.y) - h(st.x - ds, st.y)) / (2 * ds) * ref.scale.x;
-        const float dd_dv = m.bump_scale * (h(st.x, st.y + dt) - h(st.x, st.y - dt)) / (2 * dt) * ref.scale.y;
+        const Vec2f diff = tex.luminance_differences(st);
+        const float dd_du = m.bump_scale * diff.x / (2 * ds) * ref.scale.x;
+        const float dd_dv = m.bump_scale * diff.y / (2 * dt) * ref.scale.y;
         const float len = length(n);
         if (len > 0) {
             const Vec3f nn = n / len;

@@ -50,6 +50,44 @@ Spectrum Texture::lookup(Vec2f uv) const {
     return (1 - fy) * ((1 - fx) * texel(i00) + fx * texel(i10)) + fy * ((1 - fx) * texel(i01) + fx * texel(i11));
 }
 
+Vec2f Texture::luminance_differences(Vec2f st) const {
+    const int w = image.width, h = image.height;
+    if (w <= 0 || h <= 0) return {0, 0};
+    // Continuous texel coordinates of st (as in texel_pair); the samples half a texel either side
+    // lie at c - 0.5 and c + 0.5, whose bilinear footprints are columns a, a + 1 and a + 1, a + 2
+    // with the same weight; the centre sample uses a, a + 1 or a + 1, a + 2 by where c falls.
+    // Rows likewise, with t growing upwards: t + dt is the row coordinate r - 0.5.
+    const float c = wrap_unit(st.x) * float(w) - 0.5f, r = (1 - wrap_unit(st.y)) * float(h) - 0.5f;
+    const float fa = std::floor(c - 0.5f), fb = std::floor(r - 0.5f);
+    const float wx = (c - 0.5f) - fa, wy = (r - 0.5f) - fb;
+    auto wrap = [](int i, int n) { return i < 0 ? i + n : i >= n ? i - n : i; };
+    int col[3], row[3];
+    col[0] = wrap(int(fa), w);  // in [-1, w - 1] before wrapping, as in texel_pair
+    row[0] = wrap(int(fb), h);
+    for (int k = 1; k < 3; ++k) {
+        col[k] = col[k - 1] + 1 == w ? 0 : col[k - 1] + 1;
+        row[k] = row[k - 1] + 1 == h ? 0 : row[k - 1] + 1;
+    }
+    auto texel = [&](int y, int x) {
+        const size_t i = size_t(row[y]) * size_t(w) + size_t(col[x]);
+        if (packed.empty()) return image.pixels[i].luminance();
+        const uint32_t p = packed[i];
+        return Spectrum(palette[p & 255u], palette[(p >> 8) & 255u], palette[(p >> 16) & 255u]).luminance();
+    };
+    float lum[3][3];
+    for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 3; ++x) lum[y][x] = texel(y, x);
+    auto bilerp = [&](int y, int x, float fx, float fy) {
+        return (1 - fy) * ((1 - fx) * lum[y][x] + fx * lum[y][x + 1]) + fy * ((1 - fx) * lum[y + 1][x] + fx * lum[y + 1][x + 1]);
+    };
+    // The centre's column (row) pair and weight: c = (c - 0.5) + 0.5.
+    const int cx = wx >= 0.5f ? 1 : 0, cy = wy >= 0.5f ? 1 : 0;
+    const float cwx = wx >= 0.5f ? wx - 0.5f : wx + 0.5f, cwy = wy >= 0.5f ? wy - 0.5f : wy + 0.5f;
+    const float du = bilerp(cy, 1, wx, cwy) - bilerp(cy, 0, wx, cwy);
+    const float dv = bilerp(0, cx, cwx, wy) - bilerp(1, cx, cwx, wy);
+    return {du, dv};
+}
+
 void Texture::compact() {
     if (!packed.empty() || image.pixels.empty()) return;
     // Distinct values by their bits, in an open-addressing table; more than 256: leave it be.

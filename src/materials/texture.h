@@ -14,6 +14,11 @@ struct Texture {
     Image image;  // after compact(), only its width and height when the texels were packed
     std::string path;
     Spectrum lookup(Vec2f uv) const;
+    /// The central differences of the luminance one texel wide, as a bump map takes them:
+    /// (h(s + ds, t) - h(s - ds, t), h(s, t + dt) - h(s, t - dt)) with h the bilinear luminance
+    /// and ds, dt half a texel. The four lookups share one 3x3 block of texels, so it is fetched
+    /// once (nine texels instead of sixteen); equal to four lookup() calls up to rounding.
+    Vec2f luminance_differences(Vec2f st) const;
     /// Stores an image of at most 256 distinct channel values (every 8-bit texture, whatever its
     /// decoding) as one byte per channel into a palette of those values: 4 bytes per texel instead
     /// of 12, the same lookups bit for bit. Lookups in large textures wait on memory (Sponza's

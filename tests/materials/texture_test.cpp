@@ -115,3 +115,43 @@ TEST(Texture, PackingEightBitImagesKeepsEveryLookup) {
 
 }  // namespace
 }  // namespace neumann
+
+namespace neumann {
+namespace {
+
+// The bump map's central differences from one 3x3 block equal the four bilinear lookups half a
+// texel either side (the plain modulo reference above), up to rounding, on float and packed
+// images, across period edges and on one-texel-wide axes.
+TEST(Texture, LuminanceDifferencesEqualFourLookups) {
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(-3, 3);
+    for (auto [w, h] : {std::pair{1, 1}, std::pair{2, 3}, std::pair{7, 5}, std::pair{64, 1}, std::pair{31, 47}}) {
+        Texture t;
+        t.image = Image(w, h);
+        for (Spectrum& s : t.image.pixels) s = Spectrum(float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f);
+        Texture packed = t;
+        packed.compact();
+        ASSERT_TRUE(packed.is_packed());
+        const float ds = 0.5f / float(w), dt = 0.5f / float(h);
+        auto lum = [&](Vec2f st) { return reference_lookup(t, st).luminance(); };
+        std::vector<Vec2f> points;
+        for (int i = 0; i < 5000; ++i) points.emplace_back(u(rng), u(rng));
+        for (float a : {0.0f, 1.0f, ds, 2 * ds, -1e-7f, std::nextafter(1.0f, 0.0f)})
+            for (float b : {0.0f, 1.0f, dt, 2 * dt, -1e-7f}) points.emplace_back(a, b);
+        double worst = 0;
+        for (const Vec2f st : points) {
+            const float du = lum({st.x + ds, st.y}) - lum({st.x - ds, st.y});
+            const float dv = lum({st.x, st.y + dt}) - lum({st.x, st.y - dt});
+            for (const Texture* tex : {&t, &packed}) {
+                const Vec2f d = tex->luminance_differences(st);
+                worst = std::max({worst, double(std::abs(d.x - du)), double(std::abs(d.y - dv))});
+                ASSERT_NEAR(d.x, du, 2e-5f) << w << "x" << h << " at " << st.x << "," << st.y;
+                ASSERT_NEAR(d.y, dv, 2e-5f) << w << "x" << h << " at " << st.x << "," << st.y;
+            }
+        }
+        EXPECT_LT(worst, 2e-5) << w << "x" << h;
+    }
+}
+
+}  // namespace
+}  // namespace neumann
