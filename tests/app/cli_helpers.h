@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include "process_scratch.h"
 
 namespace neumann::cli_test {
 
@@ -18,11 +19,7 @@ inline const std::string exe = std::string(NEU_BINARY_DIR) + "/neumann";
 inline const std::string scenes = std::string(NEU_SOURCE_DIR) + "/scenes";
 
 /// A file in a folder of this process's own (tests run as separate processes in parallel).
-inline fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("neumann_app_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / name;
-}
+inline fs::path scratch(const std::string& name) { return test::process_scratch_dir("neumann_app") / name; }
 
 inline std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 #include <unistd.h>
+#include "process_scratch.h"
 
 #include "accel/test_meshes.h"
 #include "film/filter.h"
@@ -26,11 +27,7 @@ namespace {
 
 const char* const k_layers[] = {"cost.nodes", "cost.boxes", "cost.triangles", "cost.cells"};
 
-fs::path scratch_dir() {
-    const fs::path d = fs::temp_directory_path() / ("neu_cost_view_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-}
+fs::path scratch_dir() { return test::process_scratch_dir("neu_cost_view"); }
 
 /// An icosphere of 1280 triangles over a floor of two, as an OBJ file the scene and the bench
 /// both read (vertices written with nine significant digits: they read back bit for bit).

@@ -12,17 +12,14 @@
 #include <random>
 #include <thread>
 #include <unistd.h>
+#include "process_scratch.h"
 
 namespace neumann {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("neumann_raylog_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d / name;
-}
+fs::path scratch(const std::string& name) { return test::process_scratch_dir("neumann_raylog") / name; }
 
 std::vector<Ray> random_rays(size_t n, uint32_t seed) {
     std::mt19937 rng(seed);
