@@ -1,6 +1,8 @@
-# NEU_SANITIZE=ON: ASan + UBSan on every target, failing on the first report.
+# NEU_SANITIZE=ON: ASan + UBSan on every target, failing on the first report. Line tables (-g1)
+# are all the reports' stack traces read; full -g made the test command's sanitizer build 40 %
+# longer to compile.
 if(NEU_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

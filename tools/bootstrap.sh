@@ -53,21 +53,22 @@ case "$mode" in
     ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
     if [ "${NEU_SANITIZERS:-1}" != 0 ]; then
       san_dir="${NEU_SANITIZE_BUILD_DIR:-build-asan}"
-      # In unity batches, and the tests' own code at -O0 (CMakeLists.txt, tests/CMakeLists.txt):
-      # this build's compile time matters more than its speed.
-      echo "== building with AddressSanitizer and UndefinedBehaviorSanitizer ($san_dir, -O1, unity batches)"
-      cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
+      # In unity batches, the tests' own code at -O0 (CMakeLists.txt, tests/CMakeLists.txt), and
+      # line tables only for debug information (-g1: the reports' stack traces keep their files and
+      # lines; full -g made this build 40 % longer): its compile time matters more than its speed.
+      echo "== building with AddressSanitizer and UndefinedBehaviorSanitizer ($san_dir, -O1 -g1, unity batches)"
+      cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
         -DNEU_SANITIZE=ON -DNEU_BUILD_BENCH=OFF -DNEU_UNITY_BUILD=ON -DNEU_TEST_COMPILE_OPTIONS=-O0 >/dev/null
       cmake --build "$san_dir" -j "$jobs"
       echo "== running the test suite under the sanitizers (any report fails it)"
       # The long statistical estimates (the photon, VCM, many-light and Metropolis integrators, the
       # block-by-block BDPT and light-tracing agreements, the importers' region-by-region Cornell
-      # boxes; minutes at
-      # -O1 with ASan) are left to the optimised run above; their code runs here all the same, in
-      # the bit-identity, Ctrl-C and command-line tests of every integrator.
+      # boxes; minutes at -O1 with ASan) and the two-rank render of every integrator (40 s) are left
+      # to the optimised run above; their code runs here all the same, in the bit-identity, Ctrl-C
+      # and command-line tests of every integrator and the other MPI tests.
       ASAN_OPTIONS=halt_on_error=1:detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         ctest --test-dir "$san_dir" --output-on-failure -j "$jobs" --timeout 1800 \
-          -E '^(integrators\.((PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens|BdptStrategies)\.|Agreement\.(LightTracerMatchesPathTracerWhereItCanSee|BdptMatchesPathTracerEverywhere)$)|scene_import\.[A-Za-z]+Import\.CornellBoxMatchesTheJsonVersionRegionByRegion$)'
+          -E '^(integrators\.((PhotonClosedSphere|PhotonCornell|VcmClosedSphere|VcmCornell|VcmAndSppm|ManyLightsClosedSphere|ManyLightsCornell|Lightcuts|MltClosedSphere|MltCornell|BdptWeights|VcmThinLens|BdptStrategies)\.|Agreement\.(LightTracerMatchesPathTracerWhereItCanSee|BdptMatchesPathTracerEverywhere)$)|scene_import\.[A-Za-z]+Import\.CornellBoxMatchesTheJsonVersionRegionByRegion$|app\.MpiRender\.EveryIntegratorGivesTheOneProcessImageWithTwoRanks$)'
 
     fi
     ;;
