@@ -70,6 +70,7 @@ void Sampler::start_pixel_sample(int x, int y, int sample_index) {
     px_ = x;
     py_ = y;
     index_ = sample_index;
+    index_reversed_ = sobol_detail::reverse_bits(uint32_t(sample_index));
     dimension_ = 2;  // dimensions 0 and 1 belong to get_pixel_2d()
     pixel_hash_ = hash_combine(seed_, pixel_key());
     if (kind_ == SamplerKind::Independent) rng_ = Pcg32::stream(seed_, pixel_key(), uint64_t(uint32_t(sample_index)));

@@ -62,18 +62,20 @@ class Sampler {
     float stratified_1d(int dim) const;
     Vec2f stratified_2d(int dim) const;
     Vec2f independent_pixel_2d() const;
-    // Owen-scrambled samples written so that each value is bit-reversed only once:
-    // owen_scramble(reverse(i), k) == reverse(lk_hash(i, k)).
+    // Owen-scrambled samples, the Owen scramble of a value v with key k being
+    // reverse(lk_hash(reverse(v), k)), written so that each value is reversed as few times as
+    // possible: the shuffled index starts from the reversed index kept for the pixel sample, and
+    // the sample is the scramble of reverse(shuffled index), i.e. reverse(lk_hash(shuffled, k')).
     float sobol_1d(int dim) const {
         using namespace sobol_detail;
         const uint64_t keys = dimension_keys(dim, 1);
-        const uint32_t i = owen_scramble(uint32_t(index_), uint32_t(keys));  // shuffled index
+        const uint32_t i = reverse_bits(lk_hash(index_reversed_, uint32_t(keys)));  // shuffled index
         return to_unit_float(reverse_bits(lk_hash(i, uint32_t(keys >> 32))));
     }
     Vec2f sobol_2d(int dim) const {
         using namespace sobol_detail;
         const uint64_t keys = dimension_keys(dim, 2);
-        const uint32_t i = owen_scramble(uint32_t(index_), uint32_t(keys));
+        const uint32_t i = reverse_bits(lk_hash(index_reversed_, uint32_t(keys)));
         // Three 32-bit keys from one 64-bit hash: the index shuffle's, and the two scrambles'.
         const uint32_t kx = uint32_t(keys >> 32), ky = kx * 0x9e3779b9u + uint32_t(keys);
         return {to_unit_float(reverse_bits(lk_hash(i, kx))), to_unit_float(reverse_bits(lk_hash(sobol_dim1_reversed(i), ky)))};
@@ -84,6 +86,7 @@ class Sampler {
     uint64_t seed_;
     uint64_t pixel_hash_ = 0;  // hash of (seed, pixel), computed once per pixel sample
     int px_ = 0, py_ = 0, index_ = 0, dimension_ = 0;
+    uint32_t index_reversed_ = 0;  // reverse_bits(index_), for the Sobol index shuffle
     Pcg32 rng_;
 };
 

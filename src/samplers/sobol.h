@@ -30,7 +30,6 @@ inline uint32_t lk_hash(uint32_t x, uint32_t seed) {
     x ^= x * 0x8d22f6e6u;
     return x;
 }
-inline uint32_t owen_scramble(uint32_t v, uint32_t seed) { return reverse_bits(lk_hash(reverse_bits(v), seed)); }
 
 // First two dimensions of the Sobol sequence: van der Corput (the identity generator matrix, read
 // in bit-reversed order) and the Pascal matrix mod 2, whose columns follow v_{j+1} = v_j ^ (v_j >> 1).
