@@ -36,6 +36,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
     const int fx = nx ^ 1, fy = ny ^ 1, fz = nz ^ 1;
     const __m256 tmin8 = _mm256_set1_ps(ray.tmin);
     const __m256 scale8 = _mm256_set1_ps(k_tfar_scale);
+    const unsigned far_last = AnyHit ? bvh8_far_side_last(ray.d) : 0;
     float tmax = ray.tmax;
     // Boxes are culled against tmax widened by the slack, set again whenever a hit narrows tmax.
     __m256 tmax8 = _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack);
@@ -64,9 +65,11 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             alignas(32) float td[8];
             _mm256_store_ps(td, tn);
             if constexpr (AnyHit) {
-                // Any hit: no ordering (sorting by distance measured slower for shadow rays).
-                const int first = __builtin_ctz(mask);
-                for (mask &= mask - 1; mask; mask &= mask - 1) {
+                // Any hit: no sorting by distance (measured slower for shadow rays); the child on
+                // the far side of the node's split enters first, the others go onto the stack.
+                const bool last = (far_last >> bvh.split_order[size_t(cur)]) & 1;
+                const int first = last ? 31 - __builtin_clz(mask) : __builtin_ctz(mask);
+                for (mask &= ~(1u << first); mask; mask &= mask - 1) {
                     const int i = __builtin_ctz(mask);
                     stack[sp++] = {n.child[i], td[i]};
                 }

@@ -32,6 +32,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
     const int fx = nx ^ 1, fy = ny ^ 1, fz = nz ^ 1;
     const __m256 tmin8 = _mm256_set1_ps(ray.tmin);
     const __m256 scale8 = _mm256_set1_ps(k_tfar_scale);
+    const unsigned far_last = AnyHit ? bvh8_far_side_last(ray.d) : 0;
     float tmax = ray.tmax;
     bool found = false;
     // Room for one node's eight children past the top: the compressed children are stored as
@@ -62,10 +63,12 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 continue;
             }
             if constexpr (AnyHit) {
-                // Any hit: no ordering, as in the AVX2 kernel. Descend into the first child, push the
-                // others in lane order.
-                cur = n.child[__builtin_ctz(mask)];
-                const __mmask8 rest = __mmask8(mask & (mask - 1));
+                // Any hit: no sorting, as in the AVX2 kernel. Descend into the child on the far
+                // side of the node's split, push the others in lane order.
+                const bool last = (far_last >> bvh.split_order[size_t(cur)]) & 1;
+                const int first = last ? 31 - __builtin_clz(unsigned(mask)) : __builtin_ctz(mask);
+                cur = n.child[first];
+                const __mmask8 rest = __mmask8(mask & ~(1u << first));
                 _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_node + sp), _mm256_maskz_compress_epi32(rest, children));
                 sp += __builtin_popcount(rest);
                 continue;

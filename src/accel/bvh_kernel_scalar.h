@@ -36,6 +36,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
     const Vec3f inv{1.0f / ray.d.x, 1.0f / ray.d.y, 1.0f / ray.d.z};
     const int near_row[3] = {std::signbit(ray.d.x) ? 1 : 0, std::signbit(ray.d.y) ? 3 : 2, std::signbit(ray.d.z) ? 5 : 4};
     const int far_row[3] = {near_row[0] ^ 1, near_row[1] ^ 1, near_row[2] ^ 1};
+    const unsigned far_last = AnyHit ? bvh8_far_side_last(ray.d) : 0;
     float tmax = ray.tmax;
     bool found = false;
     Entry stack[k_bvh8_stack];
@@ -57,6 +58,15 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 if (tn <= tf * k_tfar_scale) hits[nh++] = {n.child[i], tn};
             }
             if (nh == 0) goto pop;
+            if constexpr (AnyHit) {
+                // As the SIMD kernels: the child on the far side of the node's split first, the
+                // others pushed in lane order.
+                const int first = (far_last >> bvh.split_order[size_t(cur)]) & 1 ? nh - 1 : 0;
+                for (int i = 0; i < nh; ++i)
+                    if (i != first) stack[sp++] = hits[i];
+                cur = hits[first].node;
+                continue;
+            }
             // Nearest first: sort by distance, push the far ones, descend into the nearest.
             for (int i = 1; i < nh; ++i)
                 for (int j = i; j > 0 && hits[j].t > hits[j - 1].t; --j) std::swap(hits[j], hits[j - 1]);

@@ -44,6 +44,7 @@ class Collapser {
         }
         const int32_t index = int32_t(out_.nodes.size());
         out_.nodes.emplace_back();
+        out_.split_order.push_back(split_order(n));
         {
             Bvh8Node& node = out_.nodes.back();
             for (int i = 0; i < 8; ++i) {
@@ -73,6 +74,16 @@ class Collapser {
     size_t leaves_ = 0;
 
   private:
+    /// The axis along which the node's two binary children lie apart the most, and which way.
+    static uint8_t split_order(const BuildNode& n) {
+        if (n.is_leaf()) return 0;
+        const Vec3f d = n.kid[1]->bounds.center() - n.kid[0]->bounds.center();
+        int a = 0;
+        for (int k = 1; k < 3; ++k)
+            if (std::abs(d[k]) > std::abs(d[a])) a = k;
+        return uint8_t(2 * a + (d[a] < 0 ? 1 : 0));
+    }
+
     const TriangleInput& in_;
     Bvh8& out_;
 };
@@ -92,6 +103,7 @@ class WideBvh final : public Accel {
             stats_.leaf_count = c.leaves_;
         }
         bvh_.nodes.shrink_to_fit();
+        bvh_.split_order.shrink_to_fit();
         bvh_.blocks.shrink_to_fit();
         if (bvh_.depth * 7 + 8 > k_bvh8_stack) throw std::length_error("bvh8 deeper than the traversal stack");
         switch (simd_level()) {
@@ -110,7 +122,7 @@ class WideBvh final : public Accel {
         }
         stats_.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         stats_.node_count = bvh_.nodes.size() + stats_.leaf_count;
-        stats_.bytes = bvh_.nodes.size() * sizeof(Bvh8Node) + bvh_.blocks.size() * sizeof(TriBlock8);
+        stats_.bytes = bvh_.nodes.size() * sizeof(Bvh8Node) + bvh_.split_order.size() + bvh_.blocks.size() * sizeof(TriBlock8);
         stats_.sah_cost = tree.sah_cost;
         stats_.max_depth = bvh_.depth;
         references_ = tree.references;

@@ -21,6 +21,10 @@ inline constexpr int k_bvh8_stack = 1024;  // traversal stack entries; the build
 
 struct Bvh8 {
     std::vector<Bvh8Node> nodes;     // nodes[0] is the root (empty vector for an empty scene)
+    // Per node, how its children's lanes lie along the axis of the binary split they came from:
+    // 2 * axis + (1 when the second child lies below the first). Any-hit traversal enters the
+    // child on the far side along the ray first (bvh8_far_side_last).
+    std::vector<uint8_t> split_order;
     std::vector<TriBlock8> blocks;   // leaf triangles in depth-first order
     int depth = 0;                   // wide levels
 };
@@ -28,6 +32,17 @@ struct Bvh8 {
 inline bool bvh8_is_leaf(int32_t c) { return c < 0; }
 inline uint32_t bvh8_leaf_first(int32_t c) { return uint32_t(~c) >> 4; }
 inline uint32_t bvh8_leaf_count(int32_t c) { return uint32_t(~c) & 15u; }
+/// Bit 2 * axis + s set when a ray of direction d, at a node of split order 2 * axis + s, has the
+/// far side of that split in the node's last lanes. A shadow ray leaves the surface it starts on
+/// through the boxes around it; what can block it lies farther along, so any hit looks there first
+/// (measured: the first lane first is 20-50 % slower for rays going one way, the last lane first
+/// for rays going the other).
+inline unsigned bvh8_far_side_last(const Vec3f& d) {
+    unsigned bits = 0;
+    for (int a = 0; a < 3; ++a) bits |= (d[a] > 0 ? 1u : 0u) << (2 * a) | (d[a] < 0 ? 1u : 0u) << (2 * a + 1);
+    return bits;
+}
+
 /// The slots of a node that hold a child (unused ones hold ~0, an empty leaf).
 inline uint32_t bvh8_child_count(const Bvh8Node& n) {
     uint32_t k = 0;
