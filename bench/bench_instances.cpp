@@ -42,7 +42,7 @@ long parse(const char* flag, const char* v, long lo, long hi) {
 
 Options parse_args(int argc, char** argv) {
     Options o;
-    for (int i = 1; i < argc; ++i) {
+    for (int i = 1; i < argc; i += 2) {  // an option and its value
         const std::string a = argv[i];
         if (i + 1 >= argc && a != "--help") usage((a + " needs a value").c_str());
         if (a == "--instances") o.instances = int(parse(argv[i], argv[i + 1], 1, 10'000'000));
@@ -51,7 +51,6 @@ Options parse_args(int argc, char** argv) {
         else if (a == "--threads") o.threads = int(parse(argv[i], argv[i + 1], 0, 4096));
         else if (a == "--repeat") o.repeat = int(parse(argv[i], argv[i + 1], 1, 1000));
         else usage(("unknown option " + a).c_str());
-        ++i;
     }
     return o;
 }

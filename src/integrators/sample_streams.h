@@ -33,5 +33,8 @@ struct SampleStreams {
     Light& light;            // the light subpath
     Connection& connection;  // numbers the connections draw (lens points, light points)
 };
+// Spelled out for compilers without deduction for aggregates (clang before 17).
+template <class Camera, class Light, class Connection>
+SampleStreams(Camera&, Light&, Connection&) -> SampleStreams<Camera, Light, Connection>;
 
 }  // namespace neumann

@@ -201,7 +201,7 @@ TEST(Layers, VarianceIsZeroWhereTheImageIsConstantAndMatchesTheSpreadBetweenSeed
     opt.layers.alpha = true;
     std::vector<double> sum(size_t(w * w)), sum_sq(size_t(w * w)), predicted(size_t(w * w));
     for (int k = 0; k < runs; ++k) {
-        opt.seed = stat::test_seed(77) + uint64_t(k);
+        opt.seed = neumann::stat::test_seed(77) + uint64_t(k);
         const RenderResult r = render_with(scene, "path", opt);
         const std::vector<float>& var = layer(r, "variance.G");
         const std::vector<float>& alpha = layer(r, "A");

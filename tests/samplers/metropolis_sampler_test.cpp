@@ -35,7 +35,7 @@ double circular_difference(float y, float x) {
 
 // Chi-square of the step's histogram against its mirror image: a symmetric proposal puts as many
 // steps into each bin as into the bin reflected about zero.
-stat::Chi2Result mirror_test(const Perturbation& p, int steps_at_once, uint64_t seed) {
+neumann::stat::Chi2Result mirror_test(const Perturbation& p, int steps_at_once, uint64_t seed) {
     constexpr int bins = 40;
     constexpr int samples = 400000;
     const double range = p.kind == SmallStep::Gaussian ? 4 * p.size * std::sqrt(double(steps_at_once)) : p.size * steps_at_once;
@@ -57,17 +57,17 @@ stat::Chi2Result mirror_test(const Perturbation& p, int steps_at_once, uint64_t 
         observed.push_back(h[size_t(bins - 1 - b)]);
         expected.push_back(total / 2);
     }
-    stat::Chi2Result r = stat::chi2_from_counts(observed, expected, kAlpha, 1);
+    neumann::stat::Chi2Result r = neumann::stat::chi2_from_counts(observed, expected, kAlpha, 1);
     // Each pair adds one degree of freedom, not two (its total is given).
     r.dof = bins / 2;
-    r.p_value = stat::chi2_survival(r.chi2, r.dof);
+    r.p_value = neumann::stat::chi2_survival(r.chi2, r.dof);
     r.passed = r.p_value > kAlpha;
     return r;
 }
 
 // Many short independent chains on the unit square with stationary density proportional to
 // target; the final states are independent draws from it when the chains have mixed.
-stat::Chi2Result chain_histogram(const std::function<double(float, float)>& target, const Perturbation& p,
+neumann::stat::Chi2Result chain_histogram(const std::function<double(float, float)>& target, const Perturbation& p,
                                  float p_large, uint64_t seed) {
     constexpr int cells = 10, chains = 20000, steps = 200;
     std::vector<double> observed(cells * cells, 0), expected(cells * cells, 0);
@@ -99,7 +99,7 @@ stat::Chi2Result chain_histogram(const std::function<double(float, float)>& targ
             total += v;
         }
     for (double& e : expected) e *= chains / total;
-    return stat::chi2_from_counts(observed, expected, kAlpha, 1);
+    return neumann::stat::chi2_from_counts(observed, expected, kAlpha, 1);
 }
 
 double bumpy(float x, float y) {
@@ -111,7 +111,7 @@ double bumpy(float x, float y) {
 }  // namespace
 
 TEST(MetropolisSampler, LargeStepsAreUniform) {
-    MetropolisStreams s(stat::test_seed(11), 0, Perturbation{});
+    MetropolisStreams s(neumann::stat::test_seed(11), 0, Perturbation{});
     constexpr int bins = 50, n = 200000;
     std::vector<double> observed(bins, 0), expected(bins, double(n) / bins);
     s.start();
@@ -124,7 +124,7 @@ TEST(MetropolisSampler, LargeStepsAreUniform) {
         if (i % 2) s.accept();
         else s.reject();
     }
-    const stat::Chi2Result r = stat::chi2_from_counts(observed, expected, kAlpha, 1);
+    const neumann::stat::Chi2Result r = neumann::stat::chi2_from_counts(observed, expected, kAlpha, 1);
     EXPECT_TRUE(r.passed) << r.summary;
 }
 
@@ -132,12 +132,12 @@ TEST(MetropolisSampler, SmallStepsAreSymmetric) {
     for (SmallStep kind : {SmallStep::Exponential, SmallStep::Gaussian})
         for (int n : {1, 3}) {
             const Perturbation p = step(kind, kind == SmallStep::Gaussian ? 0.01f : 1.0f / 64);
-            const stat::Chi2Result r = mirror_test(p, n, stat::test_seed(12) + uint64_t(n));
+            const neumann::stat::Chi2Result r = mirror_test(p, n, neumann::stat::test_seed(12) + uint64_t(n));
             EXPECT_TRUE(r.passed) << (kind == SmallStep::Gaussian ? "gaussian" : "exponential") << " x" << n << "\n"
                                   << r.summary;
         }
     // Negative control: a drift of a tenth of the step is seen.
-    const stat::Chi2Result bad = mirror_test(step(SmallStep::Exponential, 1.0f / 64, 0.1f / 64), 1, stat::test_seed(13));
+    const neumann::stat::Chi2Result bad = mirror_test(step(SmallStep::Exponential, 1.0f / 64, 0.1f / 64), 1, neumann::stat::test_seed(13));
     EXPECT_FALSE(bad.passed) << "a drifting proposal must be seen as asymmetric";
     EXPECT_LT(bad.p_value, 1e-6) << "the negative control must fail clearly";
 }
@@ -148,7 +148,7 @@ TEST(MetropolisSampler, GaussianStepsAreStandardNormalsInIndependentPairs) {
     // ones uncorrelated (the pair's sine and cosine halves). A spare handed out twice, or a pair
     // made of one angle's cosine twice, fails.
     constexpr int bins = 40, samples = 400000;
-    Pcg32 rng = Pcg32::stream(stat::test_seed(16), 1);
+    Pcg32 rng = Pcg32::stream(neumann::stat::test_seed(16), 1);
     float spare = std::numeric_limits<float>::quiet_NaN();
     std::vector<double> h(bins, 0);
     double prev = 0, lag1 = 0, sq = 0;
@@ -161,14 +161,14 @@ TEST(MetropolisSampler, GaussianStepsAreStandardNormalsInIndependentPairs) {
         prev = z;
     }
     const std::vector<double> expected(bins, double(samples) / bins);
-    const stat::Chi2Result r = stat::chi2_from_counts(h, expected, kAlpha, 1);
+    const neumann::stat::Chi2Result r = neumann::stat::chi2_from_counts(h, expected, kAlpha, 1);
     EXPECT_TRUE(r.passed) << r.summary;
     // The lag-1 correlation of independent normals has standard deviation 1/sqrt(n).
     EXPECT_LT(std::abs(lag1 / sq), 5 / std::sqrt(double(samples))) << "consecutive normals are correlated";
 }
 
 TEST(MetropolisSampler, RejectionRestoresTheStateAndLazyNumbersCatchUp) {
-    MetropolisStreams s(stat::test_seed(14), 3, step(SmallStep::Exponential, 1.0f / 64));
+    MetropolisStreams s(neumann::stat::test_seed(14), 3, step(SmallStep::Exponential, 1.0f / 64));
     s.start();
     std::vector<float> x;
     for (int i = 0; i < 6; ++i) x.push_back(s.camera.get_1d());
@@ -185,7 +185,7 @@ TEST(MetropolisSampler, RejectionRestoresTheStateAndLazyNumbersCatchUp) {
     // after 50 accepted steps the distance moved is that of a 50-step walk, not of one step.
     double moved = 0;
     for (int trial = 0; trial < 200; ++trial) {
-        MetropolisStreams t(stat::test_seed(15), uint64_t(trial), step(SmallStep::Gaussian, 0.001f));
+        MetropolisStreams t(neumann::stat::test_seed(15), uint64_t(trial), step(SmallStep::Gaussian, 0.001f));
         t.start();
         t.camera.get_1d();
         const float far = t.camera.get_1d();
@@ -210,14 +210,14 @@ TEST(MetropolisSampler, RejectionRestoresTheStateAndLazyNumbersCatchUp) {
 TEST(MetropolisSampler, ChainsReproduceAKnownTarget) {
     for (SmallStep kind : {SmallStep::Exponential, SmallStep::Gaussian}) {
         const Perturbation p = step(kind, kind == SmallStep::Gaussian ? 0.03f : 1.0f / 16);
-        const stat::Chi2Result r = chain_histogram(bumpy, p, 0.3f, stat::test_seed(16));
+        const neumann::stat::Chi2Result r = chain_histogram(bumpy, p, 0.3f, neumann::stat::test_seed(16));
         EXPECT_TRUE(r.passed) << (kind == SmallStep::Gaussian ? "gaussian" : "exponential") << "\n" << r.summary;
     }
     // Only small steps (no large ones) still mixes on this target within the chains' length.
-    EXPECT_TRUE(chain_histogram(bumpy, step(SmallStep::Gaussian, 0.05f), 0.0f, stat::test_seed(17)).passed);
+    EXPECT_TRUE(chain_histogram(bumpy, step(SmallStep::Gaussian, 0.05f), 0.0f, neumann::stat::test_seed(17)).passed);
     // Negative control: an asymmetric small step (a drift of a fifth of sigma per step) makes the
     // chains' histogram wrong.
-    const stat::Chi2Result bad = chain_histogram(bumpy, step(SmallStep::Gaussian, 0.03f, 0.006f), 0.0f, stat::test_seed(18));
+    const neumann::stat::Chi2Result bad = chain_histogram(bumpy, step(SmallStep::Gaussian, 0.03f, 0.006f), 0.0f, neumann::stat::test_seed(18));
     EXPECT_FALSE(bad.passed) << "a chain with an asymmetric proposal must miss its target";
     EXPECT_LT(bad.p_value, 1e-6) << "the negative control must fail clearly";
 }
