@@ -16,9 +16,6 @@ inline std::string shared_scenes_dir() {
     return std::string(NEU_SOURCE_DIR) + "/../shared/scenes";
 }
 
-/// The same folder, by the name the mesh and loader tests use.
-inline std::string scenes_dir() { return shared_scenes_dir(); }
-
 inline bool shared_data_required() {
     const char* e = std::getenv("NEU_REQUIRE_SCENES");
     return e && std::string(e) == "1";

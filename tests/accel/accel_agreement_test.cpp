@@ -174,7 +174,7 @@ TEST_P(AccelAgreement, EmptyAndSingleTriangle) {
 }
 
 TEST_P(AccelAgreement, RealMesh) {
-    const std::string path = scenes_dir() + "/teapot/teapot.obj";
+    const std::string path = shared_scenes_dir() + "/teapot/teapot.obj";
     NEU_REQUIRE_SHARED_FILE(path);
     Mesh m;
     ASSERT_TRUE(read_obj(path, m)) << path << " is there but does not parse";

@@ -153,7 +153,7 @@ TEST(BvhKernelIdentity, ClosedSpheres) {
 TEST(BvhKernelIdentity, StaircaseOfAxisAlignedQuads) { expect_identical_kernels(staircase(40), 45); }
 
 TEST(BvhKernelIdentity, Teapot) {
-    const std::string path = scenes_dir() + "/teapot/teapot.obj";
+    const std::string path = shared_scenes_dir() + "/teapot/teapot.obj";
     NEU_REQUIRE_SHARED_FILE(path);
     Mesh m;
     ASSERT_TRUE(read_obj(path, m)) << path << " is there but does not parse";

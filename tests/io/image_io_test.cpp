@@ -215,7 +215,7 @@ TEST(ImageIo, PngRoundTripAppliesTheSrgbCurve) {
 TEST(ImageIo, ShippedEnvironmentMapsMatchTheirDocumentedStatistics) {
     struct Case { const char* file; double max, mean; };
     for (const Case& c : {Case{"studio_small_03_1k.hdr", 3568, 1.88}, Case{"venice_sunset_1k.hdr", 6496, 0.465}}) {
-        const std::string p = test::scenes_dir() + "/hdri/" + c.file;
+        const std::string p = test::shared_scenes_dir() + "/hdri/" + c.file;
         NEU_REQUIRE_FILE(p);
         auto img = read_ok(p);
         ASSERT_TRUE(img);
@@ -312,7 +312,7 @@ TEST(ImageOrientation, HdrReaderMatchesTheIndependentRgbeDecoderPixelForPixel) {
     // description; both read mantissas at their bucket centre and (our reader's choice, so pure
     // colours stay pure; Radiance reads half a bucket there) a zero mantissa as 0: identical pixels.
     for (const char* file : {"studio_small_03_1k.hdr", "venice_sunset_1k.hdr"}) {
-        const std::string p = test::scenes_dir() + "/hdri/" + file;
+        const std::string p = test::shared_scenes_dir() + "/hdri/" + file;
         NEU_REQUIRE_FILE(p);
         auto ours = read_ok(p);
         std::optional<Image> ref = test::read_rgbe(p, /*zero_mantissa_is_zero=*/true);
@@ -381,7 +381,7 @@ TEST(ImageOrientation, JpegAndPngSizesAreThoseOfTheirHeaders) {
     std::vector<std::string> files;
     dir.write("tall.png", handmade_png(1, 3, 8, 0, {"\x10", "\x20", "\x30"}));
     files.push_back(dir.file("tall.png"));
-    const std::string sponza = test::scenes_dir() + "/sponza";
+    const std::string sponza = test::shared_scenes_dir() + "/sponza";
     NEU_REQUIRE_FILE(sponza + "/00_skap.jpg");
     for (const auto& e : std::filesystem::directory_iterator(sponza))
         if (e.path().extension() == ".jpg") files.push_back(e.path().string());
@@ -401,7 +401,7 @@ TEST(ImageOrientation, JpegAndPngSizesAreThoseOfTheirHeaders) {
 }
 
 TEST(ImageIo, ReadsTheSponzaJpegTextures) {
-    const std::string p = test::scenes_dir() + "/sponza/00_skap.jpg";
+    const std::string p = test::shared_scenes_dir() + "/sponza/00_skap.jpg";
     NEU_REQUIRE_FILE(p);
     auto img = read_ok(p);
     ASSERT_TRUE(img);

@@ -44,7 +44,7 @@ Timed timed_load(const std::string& path, Diagnostics& d) {
 }  // namespace
 
 TEST(RealMeshes, Bunny) {
-    const std::string p = test::scenes_dir() + "/bunny/stanford-bunny.obj";
+    const std::string p = test::shared_scenes_dir() + "/bunny/stanford-bunny.obj";
     NEU_REQUIRE_FILE(p);
     Diagnostics d;
     auto r = timed_load(p, d);
@@ -56,7 +56,7 @@ TEST(RealMeshes, Bunny) {
 }
 
 TEST(RealMeshes, Teapot) {
-    const std::string p = test::scenes_dir() + "/teapot/teapot.obj";
+    const std::string p = test::shared_scenes_dir() + "/teapot/teapot.obj";
     NEU_REQUIRE_FILE(p);
     Diagnostics d;
     auto r = timed_load(p, d);
@@ -73,7 +73,7 @@ TEST(RealMeshes, DragonLadderAscii) {
         {"dragon_vrip_res3.ply", 47794, 22998, {-0.107673f, 0.0527743f, -0.050051f}, {0.0959825f, 0.196644f, 0.0408262f}},
     };
     for (const Case& c : cases) {
-        const std::string p = test::scenes_dir() + "/dragon/" + c.file;
+        const std::string p = test::shared_scenes_dir() + "/dragon/" + c.file;
         NEU_REQUIRE_FILE(p);
         Diagnostics d;
         auto r = timed_load(p, d);
@@ -86,7 +86,7 @@ TEST(RealMeshes, DragonLadderAscii) {
 }
 
 TEST(RealMeshes, DragonFullLoadsQuickly) {
-    const std::string p = test::scenes_dir() + "/dragon/dragon_vrip.ply";
+    const std::string p = test::shared_scenes_dir() + "/dragon/dragon_vrip.ply";
     NEU_REQUIRE_FILE(p);
     Diagnostics d;
     auto r = timed_load(p, d);
@@ -100,7 +100,7 @@ TEST(RealMeshes, DragonFullLoadsQuickly) {
 }
 
 TEST(RealMeshes, CornellBoxOriginalWithMaterials) {
-    const std::string p = test::scenes_dir() + "/cornell-box/CornellBox-Original.obj";
+    const std::string p = test::shared_scenes_dir() + "/cornell-box/CornellBox-Original.obj";
     NEU_REQUIRE_FILE(p);
     Diagnostics d;
     auto r = load_obj(p, d);
@@ -137,7 +137,7 @@ TEST(RealMeshes, CornellBoxOriginalWithMaterials) {
 }
 
 TEST(RealMeshes, SponzaWithMaterialsAndTextures) {
-    const std::string p = test::scenes_dir() + "/sponza/sponza.obj";
+    const std::string p = test::shared_scenes_dir() + "/sponza/sponza.obj";
     NEU_REQUIRE_FILE(p);
     Diagnostics d;
     const auto t0 = std::chrono::steady_clock::now();

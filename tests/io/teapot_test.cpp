@@ -118,7 +118,7 @@ TEST(Teapot, SurfaceIsMirrorSymmetricAboutTheXYPlane) {
 TEST(Teapot, SharedTeapotObjVerticesLieOnOurSurface) {
     // teapot.obj was tessellated from the same patches by other software; each of its vertices
     // must be on one of our patches. Nearest grid vertex first, then Gauss-Newton on (u, v).
-    const std::string path = test::scenes_dir() + "/teapot/teapot.obj";
+    const std::string path = test::shared_scenes_dir() + "/teapot/teapot.obj";
     NEU_REQUIRE_FILE(path);
     Diagnostics d;
     auto obj = load_obj(path, d);
@@ -167,7 +167,7 @@ TEST(Teapot, SharedTeapotObjIsOurTessellationAtTenByTen) {
     // teapot.obj (6,320 triangles = 32 patches x 10 x 10 cells x 2, less the 80 pole cells) is the
     // published patches evaluated by other software at u, v = i/10: its vertices and ours at
     // subdivision 10 must be the same set, compared without our evaluator.
-    const std::string path = test::scenes_dir() + "/teapot/teapot.obj";
+    const std::string path = test::shared_scenes_dir() + "/teapot/teapot.obj";
     NEU_REQUIRE_FILE(path);
     Diagnostics d;
     auto obj = load_obj(path, d);
