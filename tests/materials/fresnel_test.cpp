@@ -77,7 +77,8 @@ TEST(Fresnel, Conductor) {
     const Spectrum F0 = fresnel_conductor(1, Spectrum(0.43f), Spectrum(2.45f));
     EXPECT_NEAR(F0.r, 0.78627f, 1e-4f);
     for (double c : {1.0, 0.8, 0.5, 0.2, 0.05})
-        for (auto nk : {std::pair{0.2, 3.0}, std::pair{1.37, 1.77}, std::pair{2.9, 3.1}})
+        // (0.5, 0.1) puts 1 - sin^2(theta_t) in the left half-plane, the other branch of the square root.
+        for (auto nk : {std::pair{0.2, 3.0}, std::pair{1.37, 1.77}, std::pair{2.9, 3.1}, std::pair{0.5, 0.1}})
             EXPECT_NEAR(fresnel_conductor(float(c), Spectrum(float(nk.first)), Spectrum(float(nk.second))).g,
                         conductor_reference(c, nk.first, nk.second), 2e-5)
                 << "cos " << c << " n " << nk.first << " k " << nk.second;
