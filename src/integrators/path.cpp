@@ -29,11 +29,11 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
         if (!scene.intersect(ray, hit)) {
             for (int li : scene.infinite_lights) {
                 const Light& light = scene.lights[size_t(li)];
-                Spectrum Le = Le_infinite(light, ray.d);
+                if (specular_bounce) { L += beta * Le_infinite(light, ray.d); continue; }
+                float light_pdf = 0;
+                const Spectrum Le = Le_infinite(light, ray.d, light_pdf);
                 if (Le.is_black()) continue;
-                if (specular_bounce) { L += beta * Le; continue; }
-                float light_pdf = pdf_Li(light, prev_p, ray.d, {}, {}) * scene.light_sampler.pmf(li);
-                L += beta * Le * power_heuristic(prev_pdf_w, light_pdf);
+                L += beta * Le * power_heuristic(prev_pdf_w, light_pdf * scene.light_sampler.pmf(li));
             }
             break;
         }

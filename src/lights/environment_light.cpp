@@ -53,8 +53,22 @@ Spectrum EnvironmentLight::bilinear(Vec2f uv) const {
            fy * ((1 - fx) * image.at(x0, y1) + fx * image.at(x1, y1));
 }
 
+void EnvironmentLight::prefetch_texels(Vec2f uv) const {
+    // The lookup at the end of sample_Li reads the rows around uv once the direction has been
+    // built and mapped back: a few hundred cycles in which the image's cache misses can resolve.
+    const int w = image.width, h = image.height;
+    const int x = std::clamp(int(uv.x * float(w)), 0, w - 1), y = std::clamp(int(uv.y * float(h)), 0, h - 1);
+    const int y_other = uv.y * float(h) - float(y) < 0.5f ? std::max(y - 1, 0) : std::min(y + 1, h - 1);
+    __builtin_prefetch(&image.at(x, y));
+    __builtin_prefetch(&image.at(x, y_other));
+}
+
 Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir) const {
     return lookup(normalize(to_world.inverse().vector(dir)), nullptr);
+}
+
+Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir, float* pdf_w) const {
+    return lookup(normalize(to_world.inverse().vector(dir)), pdf_w);
 }
 
 float EnvironmentLight::pdf_Li(const Vec3f&, const Vec3f& wi, const Vec3f&, const Vec3f&) const {
@@ -71,6 +85,7 @@ LightSample EnvironmentLight::sample_Li(const Vec3f& ref_p, Vec2f u) const {
     } else {
         Distribution2DSample ds = distribution.sample(u);
         if (!(ds.pdf > 0)) return s;
+        prefetch_texels(ds.point);
         // The pole itself (v = 0, reached by u.y = 0, e.g. the first point of a Sobol sequence) has
         // no finite density over directions; step off it by 2^-24 in v, inside the same pixel row.
         ds.point.y = std::max(ds.point.y, 0x1p-24f);

@@ -43,6 +43,8 @@ struct EnvironmentLight {
     Spectrum L_emitted(const Vec3f&, const Vec3f&) const { return {}; }
     /// Radiance arriving from direction dir (unit, pointing away from the scene).
     Spectrum Le_infinite(const Vec3f& dir) const;
+    /// The same radiance with the density pdf_Li gives dir, from the one lookup.
+    Spectrum Le_infinite(const Vec3f& dir, float* pdf_w) const;
     /// u_dir picks the direction as sample_Li does; u_pos a point on the disk of radius
     /// scene_radius facing it, tangent to the bounding sphere on the side of the sky it comes from.
     /// pdf_pos_a = 1 / (pi R^2).
@@ -63,6 +65,8 @@ struct EnvironmentLight {
     // Radiance toward the unit local direction d_local and, if asked, the solid-angle density of
     // sampling it: the one place both are computed.
     Spectrum lookup(const Vec3f& d_local, float* pdf_w) const;
+    // Starts loading the image rows that a lookup at uv will read.
+    void prefetch_texels(Vec2f uv) const;
 };
 
 /// Environment light with its sampling distribution and radiance integral. Negative or non-finite

@@ -34,6 +34,20 @@ inline Spectrum L_emitted(const Light& light, const Vec3f& n_light, const Vec3f&
 inline Spectrum Le_infinite(const Light& light, const Vec3f& dir) {
     return std::visit([&](const auto& l) { return l.Le_infinite(dir); }, light);
 }
+/// Le_infinite(dir) and pdf_Li(light, ., dir, ., .) from one lookup (one read of an environment
+/// map where two calls would read it twice): an escaped path's radiance and its MIS density.
+inline Spectrum Le_infinite(const Light& light, const Vec3f& dir, float& pdf_w) {
+    return std::visit(
+        [&](const auto& l) {
+            if constexpr (requires { l.Le_infinite(dir, &pdf_w); }) {
+                return l.Le_infinite(dir, &pdf_w);
+            } else {
+                pdf_w = l.pdf_Li(Vec3f(0), dir, {}, {});
+                return l.Le_infinite(dir);
+            }
+        },
+        light);
+}
 /// An emitted ray; Le is not divided by the pdfs (delta components have pdf 1).
 EmitSample sample_Le(const Light& light, Vec2f u_pos, Vec2f u_dir);
 /// Densities with which sample_Le would produce ray (origin on the light with normal n_light);

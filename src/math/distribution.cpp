@@ -37,9 +37,10 @@ Distribution1D::Distribution1D(std::span<const float> weights) : func_(weights.s
     cdf_[0] = 0;
     cdf_[n] = 1;
     if (n >= 32) {
-        guide_.resize(n + 1);
-        for (size_t j = 0; j <= n; ++j)
-            guide_[j] = uint32_t(std::upper_bound(cdf_.begin(), cdf_.end(), float(double(j) / double(n))) - cdf_.begin());
+        const size_t m = n / k_cells_per_guide_bucket;
+        guide_.resize(m + 1);
+        for (size_t j = 0; j <= m; ++j)
+            guide_[j] = uint32_t(std::upper_bound(cdf_.begin(), cdf_.end(), float(double(j) / double(m))) - cdf_.begin());
     }
 }
 
@@ -55,7 +56,8 @@ size_t Distribution1D::find_interval(float u) const {
     }
     // The first index above u lies in (lo, hi] once cdf_[lo] <= u < cdf_[hi]; the guide gives both
     // bounds for u's bucket, and the two loops undo any rounding of u * n or of j / n.
-    const size_t j = std::min(size_t(u * float(n)), n - 1);
+    const size_t m = guide_.size() - 1;
+    const size_t j = std::min(size_t(u * float(m)), m - 1);
     size_t lo = guide_[j] - 1, hi = guide_[j + 1];
     while (lo > 0 && cdf_[lo] > u) --lo;
     while (hi < n && cdf_[hi] <= u) ++hi;

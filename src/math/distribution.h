@@ -39,6 +39,11 @@ class Distribution1D {
     /// Cell index holding x, clamped to [0, n-1].
     int cell(float x) const;
 
+    /// Cells per bucket of the guide table that starts the CDF search (for n >= 32): coarser than
+    /// one bucket per cell so that the guides of many distributions (an environment map's rows)
+    /// stay in cache, while the search within a bucket reads one or two cache lines of the CDF.
+    static constexpr size_t k_cells_per_guide_bucket = 16;
+
   private:
     // Density of cell i; the one formula used by sampling and by the queries, so they agree exactly.
     float cell_pdf(size_t i) const { return is_zero_ ? 1.0f : func_[i] / integral_; }
@@ -48,9 +53,8 @@ class Distribution1D {
 
     std::vector<float> func_;  // n clamped weights
     std::vector<float> cdf_;   // n + 1 entries, cdf_[0] = 0, cdf_[n] = 1
-    // Guide table (Chen and Asau 1974): guide_[j] is the first CDF index above j / m, for m = n
-    // buckets of u, so that find_interval searches a few entries instead of the whole CDF. Empty
-    // for small n, where the plain search is as fast.
+    // Guide table (Chen and Asau 1974): guide_[j] is the first CDF index above j / m, for the m
+    // buckets of u above. Empty for small n, where the plain search is as fast.
     std::vector<uint32_t> guide_;
     float integral_ = 0;
     bool is_zero_ = true;

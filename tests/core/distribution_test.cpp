@@ -262,11 +262,13 @@ TEST(Distribution1D, GuidedSearchFindsTheCellOfAPlainBinarySearch) {
         for (float c : cdf)
             for (float u : {c, next_float_down(c), next_float_up(c)})
                 if (u >= 0 && u < 1) us.push_back(u);
-        for (int j = 0; j <= n; ++j) {
-            const float b = float(double(j) / double(n));
-            for (float u : {b, next_float_down(b), next_float_up(b)})
-                if (u >= 0 && u < 1) us.push_back(u);
-        }
+        // The borders of the cells and of the guide's buckets.
+        for (int m : {n, std::max(1, n / int(Distribution1D::k_cells_per_guide_bucket))})
+            for (int j = 0; j <= m; ++j) {
+                const float b = float(double(j) / double(m));
+                for (float u : {b, next_float_down(b), next_float_up(b)})
+                    if (u >= 0 && u < 1) us.push_back(u);
+            }
         for (float u : us) ASSERT_EQ(d.sample_discrete(u), plain(u)) << "n " << n << " u " << u;
     }
 }

@@ -93,6 +93,25 @@ TEST(LightConsistency, SampleLiAgreesWithPdfLiAndEmission) {
     }
 }
 
+TEST(LightConsistency, EscapedRayLookupEqualsItsTwoQueries) {
+    // Le_infinite(light, dir, pdf) serves escaped paths with one lookup; it must give what the two
+    // separate queries give, bit for bit, so that an integrator may use either.
+    for (const Case& c : cases()) {
+        if (!is_infinite_light(c.light)) continue;
+        Pcg32 rng(test_seed(37), 0);
+        for (int k = 0; k < 2000; ++k) {
+            const Vec3f dir = square_to_uniform_sphere({rng.next_float(), rng.next_float()});
+            float pdf = -1;
+            const Spectrum Le = Le_infinite(c.light, dir, pdf);
+            const Spectrum Le_alone = Le_infinite(c.light, dir);
+            ASSERT_EQ(Le.r, Le_alone.r) << c.name;
+            ASSERT_EQ(Le.g, Le_alone.g) << c.name;
+            ASSERT_EQ(Le.b, Le_alone.b) << c.name;
+            ASSERT_EQ(pdf, pdf_Li(c.light, c.ref, dir, {}, {})) << c.name;
+        }
+    }
+}
+
 TEST(LightConsistency, SampleLeAgreesWithPdfLe) {
     for (const Case& c : cases()) {
         Pcg32 rng(test_seed(32), 0);

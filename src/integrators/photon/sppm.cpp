@@ -161,11 +161,11 @@ Spectrum SppmIntegrator::sample_pixel(int x, int y, int index, Sampler& sampler,
         if (!scene.intersect(ray, hit)) {
             for (int li : scene.infinite_lights) {
                 const Light& light = scene.lights[size_t(li)];
-                const Spectrum Le = Le_infinite(light, ray.d);
+                if (specular_bounce) { L += beta * Le_infinite(light, ray.d); continue; }
+                float light_pdf = 0;
+                const Spectrum Le = Le_infinite(light, ray.d, light_pdf);
                 if (Le.is_black()) continue;
-                const float w = specular_bounce ? 1.0f
-                    : power_heuristic(prev_pdf_w, pdf_Li(light, prev_p, ray.d, {}, {}) * scene.light_sampler.pmf(li));
-                L += beta * Le * w;
+                L += beta * Le * power_heuristic(prev_pdf_w, light_pdf * scene.light_sampler.pmf(li));
             }
             return L;
         }
