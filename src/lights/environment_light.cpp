@@ -2,16 +2,17 @@
 // 2 pi^2 sin(theta), and emission from a disk that covers the scene's bounding sphere.
 #include "lights/environment_light.h"
 #include "lights/directional_light.h"
+#include "math/fast_atan2.h"
 #include "math/frame.h"
 #include "math/warps.h"
 
 namespace neumann {
 
 Vec2f EnvironmentLight::direction_to_uv(const Vec3f& d) {
-    float u = 0.5f + std::atan2(d.x, -d.z) * inv_two_pi;
+    float u = 0.5f + fast_atan2(d.x, -d.z) * inv_two_pi;
     if (!(u < 1)) u = 0;  // atan2 = pi wraps to the left edge
     // atan2 of (sin, cos) keeps theta accurate near the poles, where acos(d.y) is not.
-    const float v = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y) * inv_pi;
+    const float v = fast_atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y) * inv_pi;
     return {clamp(u, 0.0f, one_minus_epsilon), clamp(v, 0.0f, one_minus_epsilon)};
 }
 
