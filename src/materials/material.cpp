@@ -31,6 +31,11 @@ Bsdf textured_bsdf(const Material& m, const std::vector<Texture>& textures, Vec2
     return b;
 }
 
+void prefetch_bsdf_textures(const Material& m, const std::vector<Texture>& textures, Vec2f uv) {
+    for (const TextureRef* ref : {&m.albedo_texture, &m.specular_texture, &m.exponent_texture})
+        if (ref->present()) textures[size_t(ref->index)].prefetch(ref->map(uv));
+}
+
 float coverage_at(const Material& m, const std::vector<Texture>& textures, Vec2f uv) {
     float coverage = m.opacity;
     if (m.alpha_texture.present()) coverage *= textures[size_t(m.alpha_texture.index)].lookup(m.alpha_texture.map(uv)).r;

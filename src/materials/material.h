@@ -33,6 +33,9 @@ struct Material {
 /// The material's BSDF with its albedo, specular and exponent maps applied at uv.
 Bsdf textured_bsdf(const Material& m, const std::vector<Texture>& textures, Vec2f uv);
 
+/// Prefetches the texels that textured_bsdf will read at uv (Texture::prefetch).
+void prefetch_bsdf_textures(const Material& m, const std::vector<Texture>& textures, Vec2f uv);
+
 /// The material's coverage at uv (opacity times the alpha map).
 float coverage_at(const Material& m, const std::vector<Texture>& textures, Vec2f uv);
 

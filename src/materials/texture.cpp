@@ -34,6 +34,20 @@ inline float wrap_unit(float u) {
 
 }  // namespace
 
+void Texture::prefetch(Vec2f uv) const {
+    if (image.width <= 0 || image.height <= 0) return;
+    const TexelPair x = texel_pair(wrap_unit(uv.x), image.width);
+    const TexelPair y = texel_pair(1 - wrap_unit(uv.y), image.height);
+    const size_t i0 = size_t(y.i0) * size_t(image.width) + size_t(x.i0), i1 = size_t(y.i1) * size_t(image.width) + size_t(x.i0);
+    if (packed.empty()) {
+        __builtin_prefetch(&image.pixels[i0]);
+        __builtin_prefetch(&image.pixels[i1]);
+    } else {
+        __builtin_prefetch(&packed[i0]);
+        __builtin_prefetch(&packed[i1]);
+    }
+}
+
 Spectrum Texture::lookup(Vec2f uv) const {
     if (image.width <= 0 || image.height <= 0) return Spectrum(1.0f);
     const TexelPair x = texel_pair(wrap_unit(uv.x), image.width);

@@ -14,6 +14,9 @@ struct Texture {
     Image image;  // after compact(), only its width and height when the texels were packed
     std::string path;
     Spectrum lookup(Vec2f uv) const;
+    /// Starts loading the texels lookup(uv) reads (their two rows), without waiting for them:
+    /// issued as soon as a hit's uv is known, the misses of several textures overlap.
+    void prefetch(Vec2f uv) const;
     /// The central differences of the luminance one texel wide, as a bump map takes them:
     /// (h(s + ds, t) - h(s - ds, t), h(s, t + dt) - h(s, t - dt)) with h the bilinear luminance
     /// and ds, dt half a texel. The four lookups share one 3x3 block of texels, so it is fetched

@@ -329,6 +329,8 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
     // Texture coordinates only matter to textured materials.
     const uint8_t flags = material_flags_[hit.material];
     hit.uv = flags & k_uses_uv ? b0 * tri.uv[0] + b1 * tri.uv[1] + b2 * tri.uv[2] : Vec2f(0, 0);
+    // The BSDF's texels are read after the bump map's: loading them now overlaps the two waits.
+    if (flags & k_textured_bsdf) prefetch_bsdf_textures(materials[hit.material], textures, hit.uv);
     if (flags & k_perturbs_normal) ns = mapped_normal(materials[hit.material], tri, ns, hit.ng, hit.uv);
     hit.ns = ns;
     hit.light = tri.light;
