@@ -54,6 +54,8 @@ struct Options {
                  "       [--threads N] [--repeat R] [--resolution W] [--json] [--eye X,Y,Z [--look X,Y,Z]]\n"
                  "       [--rays-file RAYS.bin --hits-out HITS.bin] [--count]\n"
                  "  bvh:scalar, bvh:avx2, bvh:avx512 (also bvh-sbvh:...): that BVH kernel (NEU_ACCEL_SIMD)\n"
+                 "  embree:medium: Embree's binned SAH build without spatial splits (embree, embree:high: with them);\n"
+                 "  each Embree named gets its own block of ratios\n"
                  "  --eye: primary rays start there (e.g. inside Sponza's atrium), looking at --look\n"
                  "         (default: the centre of the bounding box)\n");
     std::exit(k_exit_usage);
@@ -130,8 +132,10 @@ Options parse_args(int argc, char** argv) {
         AccelKind k;
         const auto [structure, kernel] = split_kernel(name);
         if (!parse_accel_kind(structure, k)) usage_error("unknown structure '" + name + "' (bvh, bvh-sbvh, kdtree, embree, bruteforce)");
-        if (!kernel.empty()) {
-            if (k != AccelKind::Bvh && k != AccelKind::BvhSpatialSplits) usage_error("'" + name + "': only the BVHs name a kernel");
+        if (!kernel.empty() && k == AccelKind::Embree) {
+            if (kernel != "high" && kernel != "medium") usage_error("'" + name + "': Embree's build qualities are high, medium");
+        } else if (!kernel.empty()) {
+            if (k != AccelKind::Bvh && k != AccelKind::BvhSpatialSplits) usage_error("'" + name + "': only the BVHs and Embree name a variant");
             detail::SimdLevel want = detail::SimdLevel::Scalar;
             if (kernel == "avx2") want = detail::SimdLevel::Avx2;
             else if (kernel == "avx512") want = detail::SimdLevel::Avx512;
@@ -355,12 +359,13 @@ int main(int argc, char** argv) {
         AccelKind kind;
         const auto [structure, kernel] = split_kernel(name);
         parse_accel_kind(structure, kind);
-        // The structures read NEU_ACCEL_SIMD when they are built.
-        const char* outer = std::getenv("NEU_ACCEL_SIMD");
+        // The structures read NEU_ACCEL_SIMD (the BVHs' kernel) or NEU_EMBREE_QUALITY when built.
+        const char* variable = kind == AccelKind::Embree ? "NEU_EMBREE_QUALITY" : "NEU_ACCEL_SIMD";
+        const char* outer = std::getenv(variable);
         const std::string saved = outer ? outer : "";
-        if (!kernel.empty()) setenv("NEU_ACCEL_SIMD", kernel.c_str(), 1);
+        if (!kernel.empty()) setenv(variable, kernel.c_str(), 1);
         auto a = build_accel(kind, input);
-        if (outer) setenv("NEU_ACCEL_SIMD", saved.c_str(), 1); else unsetenv("NEU_ACCEL_SIMD");
+        if (outer) setenv(variable, saved.c_str(), 1); else unsetenv(variable);
         if (!a) {
             std::fprintf(stderr, "neumann-bench-accel: '%s' is not available in this build\n", name.c_str());
             return k_exit_usage;
@@ -428,10 +433,9 @@ int main(int argc, char** argv) {
     }
 
     const size_t tris = mesh.triangle_count();
-    const int embree_index = [&] {
-        for (size_t k = 0; k < reports.size(); ++k) if (reports[k].name == "embree") return int(k);
-        return -1;
-    }();
+    std::vector<size_t> embree_reports;  // every Embree build named, each a yardstick of its own
+    for (size_t k = 0; k < reports.size(); ++k)
+        if (split_kernel(reports[k].name).first == "embree") embree_reports.push_back(k);
     if (opt.json) {
         std::printf("{\"mesh\":\"%s\",\"triangles\":%zu,\"threads\":%d,\"accels\":[", json::escape(mesh_name).c_str(), tris, thread_count());
         for (size_t k = 0; k < reports.size(); ++k) {
@@ -451,20 +455,20 @@ int main(int argc, char** argv) {
 
     std::printf("mesh %s: %zu triangles, %d threads, best of %d\n", mesh_name.c_str(), tris, thread_count(), opt.repeat);
     for (const auto& [set_name, rays] : sets) std::printf("  %-8s %zu rays\n", set_name.c_str(), rays.size());
-    std::printf("%-11s %10s %12s %8s %10s %9s", "structure", "build ms", "bytes", "B/tri", "nodes", "SAH");
+    std::printf("%-14s %10s %12s %8s %10s %9s", "structure", "build ms", "bytes", "B/tri", "nodes", "SAH");
     for (const auto& s : sets) std::printf(" %9s", (s.first + " Mr/s").c_str() + 0);
     std::printf(" %10s\n", "mismatch");
     for (const AccelReport& r : reports) {
-        std::printf("%-11s %10.1f %12zu %8.1f %10zu %9.2f", r.name.c_str(), r.stats.build_ms, r.stats.bytes,
+        std::printf("%-14s %10.1f %12zu %8.1f %10zu %9.2f", r.name.c_str(), r.stats.build_ms, r.stats.bytes,
                     tris ? double(r.stats.bytes) / double(tris) : 0.0, r.stats.node_count, r.stats.sah_cost);
         for (const auto& m : r.mrays) std::printf(" %9.2f", m.second);
         std::printf(" %10zu\n", r.mismatches);
     }
-    if (embree_index >= 0) {
-        std::printf("ratio to embree (throughput; build time as embree/ours):\n");
-        const AccelReport& e = reports[size_t(embree_index)];
+    for (size_t ei : embree_reports) {
+        const AccelReport& e = reports[ei];
+        std::printf("ratio to %s (throughput; build time as embree/ours):\n", e.name.c_str());
         for (const AccelReport& r : reports) {
-            if (&r == &e) continue;
+            if (split_kernel(r.name).first == "embree") continue;
             std::printf("  %-10s build %.2fx", r.name.c_str(), r.stats.build_ms > 0 ? e.stats.build_ms / r.stats.build_ms : 0.0);
             for (size_t s = 0; s < r.mrays.size(); ++s)
                 std::printf("  %s %.2fx", r.mrays[s].first.c_str(), e.mrays[s].second > 0 ? r.mrays[s].second / e.mrays[s].second : 0.0);

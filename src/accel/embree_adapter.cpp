@@ -1,12 +1,15 @@
 // Embree 3 behind accel.h: the yardstick of the benchmarks and a selectable backend (also its
 // instancing, behind instance_bvh.h, for neumann-bench-instances). One triangle
 // geometry with the usable triangles, high-quality build (RTC_BUILD_QUALITY_HIGH, which lets Embree
-// use spatial splits), rtcIntersect1 / rtcOccluded1 for the queries.
+// use spatial splits; NEU_EMBREE_QUALITY=medium asks for its binned SAH build without them, the
+// like-for-like yardstick of our BVH without spatial splits), rtcIntersect1 / rtcOccluded1 for
+// the queries.
 #include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <string>
 #include "core/fp_traps.h"
 #include "core/parallel.h"
@@ -16,6 +19,11 @@
 
 namespace neumann::detail {
 namespace {
+
+RTCBuildQuality build_quality() {
+    const char* q = std::getenv("NEU_EMBREE_QUALITY");
+    return q && std::string(q) == "medium" ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH;
+}
 
 class EmbreeAccel final : public Accel {
   public:
@@ -27,9 +35,9 @@ class EmbreeAccel final : public Accel {
         device_ = rtcNewDevice(config.c_str());
         rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeAccel::on_memory, this);
         scene_ = rtcNewScene(device_);
-        rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+        rtcSetSceneBuildQuality(scene_, build_quality());
         RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-        rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_HIGH);
+        rtcSetGeometryBuildQuality(geom, build_quality());
         // Embree reads vertices with 16-byte loads, so its buffers need one float of padding.
         auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                               3 * sizeof(float), in.positions.size()));

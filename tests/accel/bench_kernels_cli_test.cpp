@@ -57,11 +57,28 @@ TEST(BenchKernels, EveryKernelOfThisCpuInOneRunFromInside) {
     EXPECT_NE(r.out.find("diffuse  2304 rays"), std::string::npos) << r.out;
 }
 
+TEST(BenchKernels, EachEmbreeBuildQualityIsAYardstickOfItsOwn) {
+    if (!have_bench()) GTEST_SKIP() << "no " << k_bench;
+    const BenchRun r = run("--generate 3000 --accel embree,embree:medium,bvh --resolution 32 --repeat 1 --threads 1");
+    if (r.out.find("is not available in this build") != std::string::npos) GTEST_SKIP() << "built without Embree";
+    ASSERT_EQ(r.status, 0) << r.out;
+    // Both Embree builds find the hits the BVH finds, and the BVH is set against each of them.
+    for (const char* name : {"\nembree ", "\nembree:medium "}) {
+        const size_t at = r.out.find(name);
+        ASSERT_NE(at, std::string::npos) << name << r.out;
+        const std::string line = r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1);
+        EXPECT_EQ(line.substr(line.find_last_not_of("0123456789") + 1), "0") << line;
+    }
+    EXPECT_NE(r.out.find("ratio to embree (throughput"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ratio to embree:medium (throughput"), std::string::npos) << r.out;
+}
+
 TEST(BenchKernels, BadKernelsAndCamerasAreRefused) {
     if (!have_bench()) GTEST_SKIP() << "no " << k_bench;
     const std::pair<const char*, const char*> cases[] = {
         {"--generate 10 --accel bvh:avx9", "the kernels are scalar, avx2, avx512"},
-        {"--generate 10 --accel kdtree:avx2", "only the BVHs name a kernel"},
+        {"--generate 10 --accel kdtree:avx2", "only the BVHs and Embree name a variant"},
+        {"--generate 10 --accel embree:ultra", "Embree's build qualities are high, medium"},
         {"--generate 10 --eye 1,2", "--eye expects three finite numbers X,Y,Z, got '1,2'"},
         {"--generate 10 --eye 1,2,nan", "--eye expects three finite numbers"},
         {"--generate 10 --look 1,2,3", "--look needs --eye"},
