@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "geometry/teapot.h"
 #include "math/frame.h"
@@ -17,11 +18,16 @@ namespace {
 
 Vec3f random_unit(Pcg32& rng) { return square_to_uniform_sphere({rng.next_float(), rng.next_float()}); }
 
+// Each random number is drawn in its own statement: the order in which a call's arguments (or an
+// overloaded operator's operands) are evaluated is unspecified, and GCC and clang differ, so
+// draws inside one expression would give each compiler other scenes and rays.
 Transform random_transform(Pcg32& rng, float spread, bool mirror) {
     Vec3f s{0.3f + 1.7f * rng.next_float(), 0.3f + 1.7f * rng.next_float(), 0.3f + 1.7f * rng.next_float()};
     if (mirror) s[int(rng.next_bounded(3))] *= -1;
     const Vec3f t = (Vec3f{rng.next_float(), rng.next_float(), rng.next_float()} * 2.0f - Vec3f(1.0f)) * spread;
-    return Transform::translate(t) * Transform::rotate(360 * rng.next_float(), random_unit(rng)) * Transform::scale(s);
+    const float angle = 360 * rng.next_float();
+    const Vec3f axis = random_unit(rng);
+    return Transform::translate(t) * Transform::rotate(angle, axis) * Transform::scale(s);
 }
 
 MeshPrototype teapot_prototype(int subdivisions) {
@@ -84,8 +90,9 @@ TEST(Instancing, SurfaceHitsMatchTheFlattenedScene) {
     const Bounds3f b = flat.bounds();
     for (int i = 0; i < 20000; ++i) {
         Ray r;
-        r.o = b.lo + (b.hi - b.lo) * Vec3f(rng.next_float(), rng.next_float(), rng.next_float());
-        r.d = random_unit(rng) * (0.5f + rng.next_float());  // not unit: t is in units of |d|
+        r.o = b.lo + (b.hi - b.lo) * Vec3f{rng.next_float(), rng.next_float(), rng.next_float()};
+        const Vec3f dir = random_unit(rng);
+        r.d = dir * (0.5f + rng.next_float());  // not unit: t is in units of |d|
         SurfaceHit hi, hf;
         const bool fi = inst.intersect(r, hi), ff = flat.intersect(r, hf);
         if (inst.occluded(r) != flat.occluded(r)) ++bad_occluded;
@@ -94,9 +101,14 @@ TEST(Instancing, SurfaceHitsMatchTheFlattenedScene) {
         ++hits;
         ASSERT_LT(hi.instance, inst.instances.size());
         cutout_hits += inst.instances[hi.instance].material == 2;
-        const bool same_t = std::abs(hi.t - hf.t) <= 1e-4f * hf.t;
-        // A grazing ray's t is ill-conditioned (and an edge within rounding may be hit on either
-        // side): such hits are counted, not compared.
+        // t agrees to 1e-4 relative or, for a hit near the ray's origin, to the rounding of the
+        // origin's map into object space (and of the flattened vertices' map into world space): a
+        // few ulps of the coordinates, stretched along the ray by 1 / cos. A grazing ray's t is
+        // ill-conditioned (and an edge within rounding may be hit on either side): such hits are
+        // counted, not compared.
+        const float len = length(r.d), cos_n = std::abs(dot(r.d, hf.ng)) / len;
+        const float coordinate_ulps = 16 * std::numeric_limits<float>::epsilon() * (max_component(abs(r.o)) + 1);
+        const bool same_t = std::abs(hi.t - hf.t) * len <= 1e-4f * hf.t * len + coordinate_ulps / std::max(cos_n, 1e-3f);
         if (!same_t) { ++bad_t; continue; }
         if (first_prim[hi.instance] + hi.prim != hf.prim) { ++ties; continue; }  // either triangle at one t
         if (length(hi.p - hf.p) > 1e-4f * (1 + length(hf.p))) ++bad_p;
@@ -149,8 +161,11 @@ TEST(Instancing, SpawnedRaysNeverHitTheInstanceTheyLeave) {
         tri.tri_material = {0};
         scene.prototypes.push_back(tri);
         const Vec3f centre = random_unit(rng) * distance;
-        const Transform place = Transform::translate(centre) * Transform::rotate(360 * rng.next_float(), random_unit(rng)) *
-                                Transform::scale(Vec3f(size, size * (0.5f + rng.next_float()), size));
+        const float angle = 360 * rng.next_float();
+        const Vec3f axis = random_unit(rng);
+        const float stretch = 0.5f + rng.next_float();
+        const Transform place = Transform::translate(centre) * Transform::rotate(angle, axis) *
+                                Transform::scale(Vec3f(size, size * stretch, size));
         scene.instances.push_back({0, place, -1});
         scene.instances.push_back({0, Transform::translate(-centre * 3.0f) * place, -1});  // elsewhere: two uses
         scene.finalize(AccelKind::Bvh);
