@@ -7,17 +7,14 @@
 #pragma once
 #include <immintrin.h>
 #include "accel/bvh_wide.h"
+#include "accel/cull_bound.h"
 #include "accel/traversal_counter.h"
 #include "accel/tri_block_avx2.h"
-#include "accel/traversal_counter.h"
 
 namespace neumann::detail {
 // Internal to each including translation unit, as the kernel was when it lived in one file.
 namespace bvh_avx2 {
 namespace {
-
-constexpr float k_tfar_scale = 1 + 2 * gamma_bound(3);  // Ize 2013, see bvh_traverse_scalar.cpp
-constexpr float k_tmax_slack = 0x1p-17f;                // see bvh_traverse_scalar.cpp
 
 struct Entry {
     int32_t node;
@@ -39,7 +36,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
     const unsigned far_last = AnyHit ? bvh8_far_side_last(ray.d) : 0;
     float tmax = ray.tmax;
     // Boxes are culled against tmax widened by the slack, set again whenever a hit narrows tmax.
-    __m256 tmax8 = _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack);
+    __m256 tmax8 = _mm256_set1_ps(widened_tmax(tmax));
     bool found = false;
     Entry stack[k_bvh8_stack];
     int sp = 0;
@@ -112,12 +109,12 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
                 if (intersect_block_avx2<AnyHit>(bvh.blocks[first + b], shear8, ray.tmin, tmax, hit)) {
                     if constexpr (AnyHit) return true;
                     found = true;
-                    tmax8 = _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack);
+                    tmax8 = _mm256_set1_ps(widened_tmax(tmax));
                 }
             }
         }
     pop:
-        for (const float cull = (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale;;) {
+        for (const float cull = cull_bound(tmax);;) {
             if (sp == 0) return found;
             const Entry e = stack[--sp];
             if (AnyHit || e.t <= cull) { cur = e.node; break; }

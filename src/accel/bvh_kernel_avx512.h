@@ -9,6 +9,7 @@
 #pragma once
 #include <immintrin.h>
 #include "accel/bvh_wide.h"
+#include "accel/cull_bound.h"
 #include "accel/traversal_counter.h"
 #include "accel/tri_block_avx512.h"
 
@@ -17,8 +18,6 @@ namespace neumann::detail {
 namespace bvh_avx512 {
 namespace {
 
-constexpr float k_tfar_scale = 1 + 2 * gamma_bound(3);  // Ize 2013, see bvh_kernel_scalar.h
-constexpr float k_tmax_slack = 0x1p-17f;                // see bvh_kernel_scalar.h
 
 template <bool AnyHit, class... Counter>
 bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count) {
@@ -52,7 +51,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[ny]), oy), iy), tn);
             tn = _mm256_max_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[nx]), ox), ix), tn);
             __m256 tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fz]), oz), iz),
-                                      _mm256_set1_ps(tmax + std::abs(tmax) * k_tmax_slack));
+                                      _mm256_set1_ps(widened_tmax(tmax)));
             tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fy]), oy), iy), tf);
             tf = _mm256_min_ps(_mm256_mul_ps(_mm256_sub_ps(_mm256_load_ps(n.b[fx]), ox), ix), tf);
             const __mmask8 mask = _mm256_cmp_ps_mask(tn, _mm256_mul_ps(tf, scale8), _CMP_LE_OQ);
@@ -120,7 +119,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
         for (;;) {
             if (sp == 0) return found;
             --sp;
-            if (AnyHit || stack_t[sp] <= (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale) {
+            if (AnyHit || stack_t[sp] <= cull_bound(tmax)) {
                 cur = stack_node[sp];
                 break;
             }

@@ -6,18 +6,13 @@
 // unit of its own, so that the counting copy leaves the inlining of the plain one as it was.
 #pragma once
 #include "accel/bvh_wide.h"
+#include "accel/cull_bound.h"
 #include "accel/traversal_counter.h"
 
 namespace neumann::detail {
 // Internal to each including translation unit, as the kernel was when it lived in one file.
 namespace bvh_scalar {
 namespace {
-
-// Robust slab test (Ize 2013): widening tfar by 1 + 2 gamma(3) covers the rounding of (p - o) / d.
-constexpr float k_tfar_scale = 1 + 2 * gamma_bound(3);
-// The triangle test rounds t too: boxes are culled against tmax widened by a few ulps, so a
-// triangle whose computed t equals tmax (an inclusive bound) is still reached.
-constexpr float k_tmax_slack = 0x1p-17f;
 
 // min/max that ignore a NaN first argument (0 * inf when the origin lies on a slab of a
 // zero-direction axis): the slab then does not constrain the interval, which is conservative.
@@ -50,7 +45,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             Entry hits[8];
             int nh = 0;
             for (int i = 0; i < 8; ++i) {
-                float tn = ray.tmin, tf = tmax + std::abs(tmax) * k_tmax_slack;
+                float tn = ray.tmin, tf = widened_tmax(tmax);
                 for (int a = 2; a >= 0; --a) {
                     tn = max_keep((n.b[near_row[a]][i] - ray.o[a]) * inv[a], tn);
                     tf = min_keep((n.b[far_row[a]][i] - ray.o[a]) * inv[a], tf);
@@ -89,7 +84,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
         for (;;) {
             if (sp == 0) return found;
             const Entry e = stack[--sp];
-            if (AnyHit || e.t <= (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale) { cur = e.node; break; }
+            if (AnyHit || e.t <= cull_bound(tmax)) { cur = e.node; break; }
         }
     }
 }

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include "accel/build_input.h"
 #include "accel/bvh_build.h"
+#include "accel/cull_bound.h"
 
 namespace neumann {
 
@@ -29,10 +30,6 @@ Bounds3f transform_bounds(const Transform& xf, const Bounds3f& b) {
 
 namespace detail {
 namespace {
-
-// Robust slab test constants as in the Bvh8 kernels (bvh_kernel_scalar.h).
-constexpr float k_tfar_scale = 1 + 2 * gamma_bound(3);
-constexpr float k_tmax_slack = 0x1p-17f;
 
 struct TlasNode {
     Bounds3f box[2];
@@ -149,7 +146,7 @@ class InstanceBvh final : public Accel {
 
     // Entry distance of the ray into b, or a negative-infinity-free miss (returns false).
     static bool slab(const Bounds3f& b, const Ray& ray, const Vec3f& inv, float tmax, float& t_enter) {
-        float tn = ray.tmin, tf = tmax + std::abs(tmax) * k_tmax_slack;
+        float tn = ray.tmin, tf = widened_tmax(tmax);
         for (int a = 0; a < 3; ++a) {
             const float t0 = (b.lo[a] - ray.o[a]) * inv[a], t1 = (b.hi[a] - ray.o[a]) * inv[a];
             const bool flip = std::signbit(ray.d[a]);
@@ -209,7 +206,7 @@ class InstanceBvh final : public Accel {
             for (;;) {
                 if (sp == 0) return found;
                 const Entry e = stack[--sp];
-                if (AnyHit || e.t <= (tmax + std::abs(tmax) * k_tmax_slack) * k_tfar_scale) { cur = e.node; break; }
+                if (AnyHit || e.t <= cull_bound(tmax)) { cur = e.node; break; }
             }
         }
     }
