@@ -317,7 +317,11 @@ Spectrum camera_walk(const Scene& scene, const WalkSettings& ws, Ray ray, Camera
             if (connect && scene.light_sampler.size() > 0) {
                 int li;
                 float pick;
-                const LightSample ls = sample_light(scene, hit.p, rng.get_1d(), rng.get_2d(), li, pick);
+                // Drawn in their own statements: a call's arguments are evaluated in an unspecified
+                // order, so inside one call GCC and clang would draw the two in opposite orders.
+                const float u_pick = rng.get_1d();
+                const Vec2f u_light = rng.get_2d();
+                const LightSample ls = sample_light(scene, hit.p, u_pick, u_light, li, pick);
                 if (usable(ls)) {
                     const Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
                     if (!f.is_black()) {
