@@ -104,7 +104,8 @@ struct BoxScene {
             const float a = rng.next_float() * total_area;
             const size_t i = std::min(size_t(std::upper_bound(cdf.begin(), cdf.end(), a) - cdf.begin()), patches.size() - 1);
             const Patch& p = patches[i];
-            const Vec3f x = p.corner + p.u * rng.next_float() + p.v * rng.next_float();
+            const float su = rng.next_float(), sv = rng.next_float();  // in this order on every compiler
+            const Vec3f x = p.corner + p.u * su + p.v * sv;
             if (!under_a_block(x)) return x;
         }
     }

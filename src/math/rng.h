@@ -41,7 +41,9 @@ class Pcg32 {
     /// Uniform in [0, 1).
     float next_float() { return std::min(one_minus_epsilon, float(next_u32() >> 8) * 0x1p-24f); }
     double next_double() {
-        uint64_t v = (uint64_t(next_u32()) << 21) ^ uint64_t(next_u32());
+        // Two statements: the operands of ^ are evaluated in an unspecified order.
+        const uint64_t hi = next_u32();
+        const uint64_t v = (hi << 21) ^ uint64_t(next_u32());
         return double(v & ((1ull << 53) - 1)) * 0x1p-53;
     }
     /// Uniform integer in [0, bound).

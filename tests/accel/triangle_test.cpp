@@ -142,15 +142,15 @@ TEST(Triangle, HitsAreCertainlyInFrontOfTheOrigin) {
     int hits = 0, control_misses = 0;
     for (int trial = 0; trial < 20000; ++trial) {
         const float scale = std::pow(10.0f, rng.next_float() * 8 - 4);
-        const Vec3f centre = Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * (scale * 10);
+        const Vec3f centre = Vec3f{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f} * (scale * 10);
         const auto vertex = [&] {
-            return centre + Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * scale;
+            return centre + Vec3f{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f} * scale;
         };
         const Vec3f p0 = vertex(), p1 = vertex(), p2 = vertex();
         const float b1 = 0.1f + rng.next_float() * 0.3f, b2 = 0.1f + rng.next_float() * 0.3f;
         const Vec3f o = p0 * (1 - b1 - b2) + p1 * b1 + p2 * b2;
         const float length_scale = std::pow(10.0f, rng.next_float() * 4 - 2);
-        const Vec3f d = Vec3f(rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f) * length_scale;
+        const Vec3f d = Vec3f{rng.next_float() - 0.5f, rng.next_float() - 0.5f, rng.next_float() - 0.5f} * length_scale;
         const Ray r{o, d};
         TriangleHit h;
         if (intersect_triangle(r, p0, p1, p2, h)) {

@@ -15,8 +15,10 @@ TEST(FastAtan2, WithinItsBoundOfTheExactValue) {
     for (int k = 0; k < 2000000; ++k) {
         // Both signs, and magnitudes spread over fourteen decades so that the ratio reaches the
         // range reduction's edges (y / x near 0, 1 and infinity).
-        const float y = (rng.next_float() - 0.5f) * std::pow(10.0f, 7 * (rng.next_float() - 0.5f));
-        const float x = (rng.next_float() - 0.5f) * std::pow(10.0f, 7 * (rng.next_float() - 0.5f));
+        // One draw a statement, so that every compiler tests the same numbers.
+        const float ys = rng.next_float() - 0.5f, ye = rng.next_float() - 0.5f;
+        const float xs = rng.next_float() - 0.5f, xe = rng.next_float() - 0.5f;
+        const float y = ys * std::pow(10.0f, 7 * ye), x = xs * std::pow(10.0f, 7 * xe);
         const double exact = std::atan2(double(y), double(x));
         const double err = std::abs(double(fast_atan2(y, x)) - exact);
         worst_abs = std::max(worst_abs, err);

@@ -30,7 +30,7 @@ Image test_image(int w, int h, float scale, bool allow_negative, uint64_t seed) 
             Spectrum c;
             if (y % 3 == 1) c = Spectrum(0.25f * scale);
             else if (y % 3 == 0) c = Spectrum(scale * float(x) / float(w), scale * float(y) / float(h), 0.5f * scale);
-            else c = Spectrum(rng.next_float(), rng.next_float(), rng.next_float()) * scale;
+            else c = Spectrum{rng.next_float(), rng.next_float(), rng.next_float()} * scale;
             if (allow_negative && (x + y) % 7 == 0) c.g = -c.g;
             img.at(x, y) = c;
         }

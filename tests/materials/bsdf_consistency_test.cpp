@@ -43,7 +43,7 @@ TEST(BsdfConsistency, SampleMatchesEvalAndPdf) {
                 int mismatches = 0;
                 for (int i = 0; i < 20000; ++i) {
                     const float ul = rng.next_float();
-                    const Vec2f u(rng.next_float(), rng.next_float());
+                    const Vec2f u{rng.next_float(), rng.next_float()};
                     std::optional<BsdfSample> s = bsdf_sample(nb.bsdf, wo, ul, u, mode);
                     if (!s) continue;
                     ASSERT_TRUE(s->weight.is_valid()) << nb.name << " wo " << str(wo);
@@ -76,8 +76,8 @@ TEST(BsdfConsistency, ReciprocityAndAdjoint) {
     for (const NamedBsdf& nb : glossy_configs()) {
         int checked = 0;
         for (int i = 0; i < 20000; ++i) {
-            const Vec3f wo = square_to_uniform_sphere(Vec2f(rng.next_float(), rng.next_float()));
-            const Vec3f wi = square_to_uniform_sphere(Vec2f(rng.next_float(), rng.next_float()));
+            const Vec3f wo = square_to_uniform_sphere(Vec2f{rng.next_float(), rng.next_float()});
+            const Vec3f wi = square_to_uniform_sphere(Vec2f{rng.next_float(), rng.next_float()});
             if (std::abs(wo.z) < 1e-3f || std::abs(wi.z) < 1e-3f) continue;
             const Spectrum f_oi = bsdf_eval(nb.bsdf, wo, wi, Transport::Radiance) / std::abs(wi.z);
             const Spectrum f_io_adj = bsdf_eval(nb.bsdf, wi, wo, Transport::Importance) / std::abs(wo.z);
@@ -114,8 +114,9 @@ TEST(BsdfConsistency, RadianceTransmissionScaledByEtaSquared) {
         Pcg32 rng = Pcg32::stream(test_seed(3), 0);
         int transmitted = 0;
         for (int i = 0; i < 2000; ++i) {
-            const Vec3f wo = wo_from_cos(0.1f + 0.8f * rng.next_float()) * (rng.next_float() < 0.5f ? -1.f : 1.f);
-            const Vec3f wi = square_to_uniform_sphere(Vec2f(rng.next_float(), rng.next_float()));
+            const float cos_wo = 0.1f + 0.8f * rng.next_float();
+            const Vec3f wo = wo_from_cos(cos_wo) * (rng.next_float() < 0.5f ? -1.f : 1.f);
+            const Vec3f wi = square_to_uniform_sphere(Vec2f{rng.next_float(), rng.next_float()});
             const Spectrum fr = rough.eval(wo, wi, Transport::Radiance), fi = rough.eval(wo, wi, Transport::Importance);
             const float etap = wo.z * wi.z < 0 ? (wo.z > 0 ? eta : 1 / eta) : 1.f;
             ASSERT_TRUE(close_rel(fr, fi / (etap * etap), 1e-6f, 0)) << fr.r << " vs " << fi.r / (etap * etap);
@@ -133,7 +134,7 @@ TEST(BsdfConsistency, GrazingAndDegenerateDirections) {
         for (const Vec3f& wo : hard) {
             for (int i = 0; i < 2000; ++i) {
                 const float ul = rng.next_float();
-                const Vec2f u(rng.next_float(), rng.next_float());
+                const Vec2f u{rng.next_float(), rng.next_float()};
                 auto s = bsdf_sample(nb.bsdf, wo, ul, u, Transport::Radiance);
                 if (wo.z == 0) {
                     ASSERT_FALSE(s.has_value()) << nb.name;
@@ -169,7 +170,7 @@ AlbedoEstimate estimate_albedo(const Bsdf& b, const Vec3f& wo, Transport mode, i
     int reflected = 0;
     for (int i = 0; i < n; ++i) {
         const float ul = rng.next_float();
-        const Vec2f u(rng.next_float(), rng.next_float());
+        const Vec2f u{rng.next_float(), rng.next_float()};
         auto s = bsdf_sample(b, wo, ul, u, mode);
         if (!s) continue;
         if (!s->is_transmission) ++reflected;

@@ -56,7 +56,7 @@ void fire(Pcg32& rng, bool sphere, Counts& c) {
     // A hit from outside, aimed at a point near the middle of the surface.
     const Vec3f n0 = sphere ? random_unit(rng) : rot.n;
     const Vec3f aim = sphere ? centre + n0 * size
-                             : centre + rot.to_world(Vec3f(0.1f * (rng.next_float() - 0.5f), 0.1f * (rng.next_float() - 0.5f), 0) * size);
+                             : centre + rot.to_world(Vec3f{0.1f * (rng.next_float() - 0.5f), 0.1f * (rng.next_float() - 0.5f), 0} * size);
     const Vec3f from_dir = normalize(n0 + random_unit(rng) * 0.5f);
     const Vec3f origin = aim + from_dir * (3 * size);
     SurfaceHit hit;
