@@ -18,6 +18,17 @@ struct BvhBuildOptions {
     float duplication_budget = 1.0f;  // at most this many extra references per input triangle
 };
 
+/// The options of the scene's BVHs (bvh and bvh-sbvh). With spatial splits, leaves of one block
+/// at most: in Sponza's atrium that made diffuse rays 2-3 % and any hit 2-3 % faster (an SAH that
+/// keeps two-block leaves misjudges them there), Sponza's any hit from outside 5 % slower and the
+/// build about 10 % slower (docs/PERFORMANCE.md, "Like for like").
+inline BvhBuildOptions scene_bvh_options(bool spatial_splits) {
+    BvhBuildOptions o;
+    o.spatial_splits = spatial_splits;
+    if (spatial_splits) o.max_leaf_size = 8;
+    return o;
+}
+
 /// A node of the build tree: an inner node owns two children, a leaf owns its triangle indices.
 struct BuildNode {
     Bounds3f bounds;

@@ -93,9 +93,7 @@ class WideBvh final : public Accel {
     WideBvh(const TriangleInput& in, const AccelOptions& options, bool spatial) : spatial_(spatial) {
         const auto t0 = std::chrono::steady_clock::now();
         const std::vector<uint32_t> prims = usable_triangles(in, stats_.skipped_triangles);
-        BvhBuildOptions bo;
-        bo.spatial_splits = spatial;
-        BinaryBvh tree = build_binary_bvh(in, prims, bo);
+        BinaryBvh tree = build_binary_bvh(in, prims, scene_bvh_options(spatial));
         if (tree.root) {
             bounds_ = tree.root->bounds;
             Collapser c(in, bvh_);
@@ -139,7 +137,7 @@ class WideBvh final : public Accel {
     AccelStructureStats structure_stats() const override {
         AccelStructureStats s;
         s.depth_unit = "8-wide node";
-        const BvhBuildOptions bo;
+        const BvhBuildOptions bo = scene_bvh_options(spatial_);
         s.build_cost_model = fmt::format(
             "binned SAH on the binary tree, traversal {:g}, {:g} per started block of 8 triangles, leaves of at most {} "
             "triangles{}; collapsed to 8-wide nodes",

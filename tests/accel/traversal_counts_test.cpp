@@ -68,6 +68,9 @@ TEST_P(CountsBySubject, OneTriangle) {
 // Two closed cubes of 12 triangles, nine units apart on x; the ray goes down z through the first
 // one only. The BVH: the root has the two cubes' leaves as children, so it tests two boxes, enters
 // one leaf and tests its 12 triangles (two blocks: 8 + 4), never a triangle of the other cube.
+// The SBVH keeps leaves to one block (scene_bvh_options): each cube is three leaves, all children
+// of the root; the ray tests all six boxes and enters one leaf, the one with the face it hits
+// (8 tests): the others it misses or enters only beyond that hit.
 // The kD-tree keeps all 24 triangles in its root leaf (a split costs one step, as much as 12 block
 // tests at 0.08), ordered into blocks by a median split of the centroids along x: block 0 holds 8
 // triangles of the first cube, block 1 its other 4 and 4 of the second cube (so its box spans
@@ -84,7 +87,7 @@ TEST_P(CountsBySubject, TwoSeparatedBoxesRayHitsOne) {
     EXPECT_FLOAT_EQ(h.t, 4.0f);
     const Expected table[] = {
         {AccelKind::Bvh, {2, 2, 12, 0}, {}},
-        {AccelKind::BvhSpatialSplits, {2, 2, 12, 0}, {}},
+        {AccelKind::BvhSpatialSplits, {2, 6, 8, 0}, {}},
         {AccelKind::KdTree, {1, 4, 16, 1}, {}},
     };
     for (const Expected& e : table)
@@ -176,21 +179,32 @@ TEST(TraversalCounts, EmbreeCannotCount) {
 }
 #endif
 
-// The shape statistics on the two cubes: the BVH's root with two leaves of 12 triangles; the
-// kD-tree's single leaf of 24; brute force's one list.
+// The shape statistics on the two cubes: the BVH's root with two leaves of 12 triangles, the
+// SBVH's with six leaves of at most 8; the kD-tree's single leaf of 24; brute force's one list.
 TEST(StructureStats, TwoCubes) {
     Mesh m;
     add_cube(m, {0, 0, 0});
     add_cube(m, {10, 0, 0});
-    for (AccelKind kind : {AccelKind::Bvh, AccelKind::BvhSpatialSplits}) {
-        const AccelStructureStats s = build_accel(kind, m.input())->structure_stats();
-        EXPECT_EQ(s.inner_nodes, 1u);
-        EXPECT_EQ(s.leaves, 2u);
-        EXPECT_EQ(s.references, 24u);
-        EXPECT_EQ(s.leaves_at_depth, (std::vector<uint64_t>{0, 2}));
-        ASSERT_EQ(s.leaves_of_size.size(), 13u);
-        EXPECT_EQ(s.leaves_of_size[12], 2u);
+    const AccelStructureStats s = build_accel(AccelKind::Bvh, m.input())->structure_stats();
+    EXPECT_EQ(s.inner_nodes, 1u);
+    EXPECT_EQ(s.leaves, 2u);
+    EXPECT_EQ(s.references, 24u);
+    EXPECT_EQ(s.leaves_at_depth, (std::vector<uint64_t>{0, 2}));
+    ASSERT_EQ(s.leaves_of_size.size(), 13u);
+    EXPECT_EQ(s.leaves_of_size[12], 2u);
+    const AccelStructureStats ss = build_accel(AccelKind::BvhSpatialSplits, m.input())->structure_stats();
+    EXPECT_EQ(ss.inner_nodes, 1u);
+    EXPECT_EQ(ss.leaves, 6u);
+    EXPECT_EQ(ss.references, 24u);
+    EXPECT_EQ(ss.leaves_at_depth, (std::vector<uint64_t>{0, 6}));
+    ASSERT_EQ(ss.leaves_of_size.size(), 9u);  // none above one block of 8
+    uint64_t leaves = 0, refs = 0;
+    for (size_t k = 0; k < ss.leaves_of_size.size(); ++k) {
+        leaves += ss.leaves_of_size[k];
+        refs += k * ss.leaves_of_size[k];
     }
+    EXPECT_EQ(leaves, 6u);
+    EXPECT_EQ(refs, 24u);
     const AccelStructureStats kd = build_accel(AccelKind::KdTree, m.input())->structure_stats();
     EXPECT_EQ(kd.inner_nodes, 0u);
     EXPECT_EQ(kd.leaves, 1u);
