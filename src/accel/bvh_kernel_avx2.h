@@ -64,8 +64,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             if constexpr (AnyHit) {
                 // Any hit: no sorting by distance (measured slower for shadow rays); the child on
                 // the far side of the node's split enters first, the others go onto the stack.
-                const bool last = (far_last >> bvh.split_order[size_t(cur)]) & 1;
-                const int first = last ? 31 - __builtin_clz(mask) : __builtin_ctz(mask);
+                const int first = bvh8_first_lane(mask, bvh8_enter_last(bvh, cur, far_last));
                 for (mask &= ~(1u << first); mask; mask &= mask - 1) {
                     const int i = __builtin_ctz(mask);
                     stack[sp++] = {n.child[i], td[i]};

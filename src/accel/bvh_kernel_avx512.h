@@ -18,7 +18,6 @@ namespace neumann::detail {
 namespace bvh_avx512 {
 namespace {
 
-
 template <bool AnyHit, class... Counter>
 bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count) {
     if (!ray_is_traceable(ray) || bvh.nodes.empty()) return false;
@@ -64,8 +63,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             if constexpr (AnyHit) {
                 // Any hit: no sorting, as in the AVX2 kernel. Descend into the child on the far
                 // side of the node's split, push the others in lane order.
-                const bool last = (far_last >> bvh.split_order[size_t(cur)]) & 1;
-                const int first = last ? 31 - __builtin_clz(unsigned(mask)) : __builtin_ctz(mask);
+                const int first = bvh8_first_lane(unsigned(mask), bvh8_enter_last(bvh, cur, far_last));
                 cur = n.child[first];
                 const __mmask8 rest = __mmask8(mask & ~(1u << first));
                 _mm256_storeu_si256(reinterpret_cast<__m256i*>(stack_node + sp), _mm256_maskz_compress_epi32(rest, children));

@@ -56,7 +56,7 @@ bool traverse(const Bvh8& bvh, const Ray& ray, Hit& hit, const Counter&... count
             if constexpr (AnyHit) {
                 // As the SIMD kernels: the child on the far side of the node's split first, the
                 // others pushed in lane order.
-                const int first = (far_last >> bvh.split_order[size_t(cur)]) & 1 ? nh - 1 : 0;
+                const int first = bvh8_enter_last(bvh, cur, far_last) ? nh - 1 : 0;
                 for (int i = 0; i < nh; ++i)
                     if (i != first) stack[sp++] = hits[i];
                 cur = hits[first].node;

@@ -43,6 +43,13 @@ inline unsigned bvh8_far_side_last(const Vec3f& d) {
     return bits;
 }
 
+/// Whether any hit at node `node` enters its last hit lane first (far_last from bvh8_far_side_last).
+inline bool bvh8_enter_last(const Bvh8& bvh, int32_t node, unsigned far_last) {
+    return (far_last >> bvh.split_order[size_t(node)]) & 1;
+}
+/// The lane of a non-empty hit mask that any hit enters: the highest when entering last, else the lowest.
+inline int bvh8_first_lane(unsigned mask, bool last) { return last ? 31 - __builtin_clz(mask) : __builtin_ctz(mask); }
+
 /// The slots of a node that hold a child (unused ones hold ~0, an empty leaf).
 inline uint32_t bvh8_child_count(const Bvh8Node& n) {
     uint32_t k = 0;

@@ -57,6 +57,8 @@ Spectrum EnvironmentLight::bilinear(Vec2f uv) const {
 void EnvironmentLight::prefetch_texels(Vec2f uv) const {
     // The lookup at the end of sample_Li reads the rows around uv once the direction has been
     // built and mapped back: a few hundred cycles in which the image's cache misses can resolve.
+    // The texel holding uv and its nearer row neighbour, not bilinear()'s exact footprint: the
+    // same cache lines, for less arithmetic (sharing bilinear()'s measured 4 % slower on the dragon).
     const int w = image.width, h = image.height;
     const int x = std::clamp(int(uv.x * float(w)), 0, w - 1), y = std::clamp(int(uv.y * float(h)), 0, h - 1);
     const int y_other = uv.y * float(h) - float(y) < 0.5f ? std::max(y - 1, 0) : std::min(y + 1, h - 1);
@@ -64,9 +66,7 @@ void EnvironmentLight::prefetch_texels(Vec2f uv) const {
     __builtin_prefetch(&image.at(x, y_other));
 }
 
-Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir) const {
-    return lookup(normalize(to_world.inverse().vector(dir)), nullptr);
-}
+Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir) const { return Le_infinite(dir, nullptr); }
 
 Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir, float* pdf_w) const {
     return lookup(normalize(to_world.inverse().vector(dir)), pdf_w);

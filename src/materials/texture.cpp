@@ -34,28 +34,41 @@ inline float wrap_unit(float u) {
 
 }  // namespace
 
+namespace {
+
+/// The four texels a bilinear lookup at uv reads (indices into the texel arrays) and the weights
+/// of the second column and row; for a texture of positive size.
+struct Footprint {
+    size_t i00, i10, i01, i11;
+    float fx, fy;
+};
+inline Footprint footprint(Vec2f uv, int width, int height) {
+    const TexelPair x = texel_pair(wrap_unit(uv.x), width);
+    const TexelPair y = texel_pair(1 - wrap_unit(uv.y), height);
+    const size_t r0 = size_t(y.i0) * size_t(width), r1 = size_t(y.i1) * size_t(width);
+    return {r0 + size_t(x.i0), r0 + size_t(x.i1), r1 + size_t(x.i0), r1 + size_t(x.i1), x.w1, y.w1};
+}
+
+}  // namespace
+
 void Texture::prefetch(Vec2f uv) const {
     if (image.width <= 0 || image.height <= 0) return;
-    const TexelPair x = texel_pair(wrap_unit(uv.x), image.width);
-    const TexelPair y = texel_pair(1 - wrap_unit(uv.y), image.height);
-    const size_t i0 = size_t(y.i0) * size_t(image.width) + size_t(x.i0), i1 = size_t(y.i1) * size_t(image.width) + size_t(x.i0);
+    const Footprint f = footprint(uv, image.width, image.height);
     if (packed.empty()) {
-        __builtin_prefetch(&image.pixels[i0]);
-        __builtin_prefetch(&image.pixels[i1]);
+        __builtin_prefetch(&image.pixels[f.i00]);
+        __builtin_prefetch(&image.pixels[f.i01]);
     } else {
-        __builtin_prefetch(&packed[i0]);
-        __builtin_prefetch(&packed[i1]);
+        __builtin_prefetch(&packed[f.i00]);
+        __builtin_prefetch(&packed[f.i01]);
     }
 }
 
 Spectrum Texture::lookup(Vec2f uv) const {
     if (image.width <= 0 || image.height <= 0) return Spectrum(1.0f);
-    const TexelPair x = texel_pair(wrap_unit(uv.x), image.width);
-    const TexelPair y = texel_pair(1 - wrap_unit(uv.y), image.height);
-    const size_t r0 = size_t(y.i0) * size_t(image.width), r1 = size_t(y.i1) * size_t(image.width);
-    const float fx = x.w1, fy = y.w1;
     // The four texels around uv, from the palette indices or from the float image.
-    const size_t i00 = r0 + size_t(x.i0), i10 = r0 + size_t(x.i1), i01 = r1 + size_t(x.i0), i11 = r1 + size_t(x.i1);
+    const Footprint f = footprint(uv, image.width, image.height);
+    const size_t i00 = f.i00, i10 = f.i10, i01 = f.i01, i11 = f.i11;
+    const float fx = f.fx, fy = f.fy;
     auto texel = [&](size_t i) {
         if (packed.empty()) return image.pixels[i];
         const uint32_t p = packed[i];
