@@ -111,6 +111,13 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME layers.CheckRejectsUpwardIncludes
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_layers.py --self-test)
   set_tests_properties(layers.NoUpwardIncludes layers.CheckRejectsUpwardIncludes PROPERTIES LABELS layers)
+  # No expression of src/, tests/ or bench/ draws two random numbers in an unspecified order (the
+  # arguments of one call, the operands of one operator): compilers differ there, and so would the
+  # images (tools/check_draw_order.py). --self-test feeds it snippets it must reject and accept.
+  add_test(NAME lint.DrawsInSpecifiedOrder
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_draw_order.py ${PROJECT_SOURCE_DIR})
+  add_test(NAME lint.CheckRejectsUnspecifiedDrawOrder
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_draw_order.py --self-test)
 endif()
 
 # The report of `neumann compare` in headless Chromium (tests/app/report_in_chromium.py): every

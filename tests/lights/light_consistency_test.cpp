@@ -117,7 +117,10 @@ TEST(LightConsistency, SampleLeAgreesWithPdfLe) {
         Pcg32 rng(test_seed(32), 0);
         int mismatch = 0, bad = 0;
         for (int k = 0; k < 20000; ++k) {
-            const EmitSample e = sample_Le(c.light, {rng.next_float(), rng.next_float()}, {rng.next_float(), rng.next_float()});
+            // Drawn in statements of their own: a call's arguments are evaluated in no fixed order.
+            const Vec2f u_pos{rng.next_float(), rng.next_float()};
+            const Vec2f u_dir{rng.next_float(), rng.next_float()};
+            const EmitSample e = sample_Le(c.light, u_pos, u_dir);
             if (!e.Le.is_valid() || !std::isfinite(e.pdf_pos_a) || !std::isfinite(e.pdf_dir_w) || !is_finite(e.ray.o) ||
                 !is_finite(e.ray.d) || !is_finite(e.n_light)) {
                 ++bad;
@@ -166,7 +169,10 @@ TEST(LightConsistency, InfiniteLightsEmitFromADiskOutsideTheScene) {
         if (!is_infinite_light(c.light)) continue;
         Pcg32 rng(test_seed(33), 0);
         for (int k = 0; k < 5000; ++k) {
-            const EmitSample e = sample_Le(c.light, {rng.next_float(), rng.next_float()}, {rng.next_float(), rng.next_float()});
+            // Drawn in statements of their own: a call's arguments are evaluated in no fixed order.
+            const Vec2f u_pos{rng.next_float(), rng.next_float()};
+            const Vec2f u_dir{rng.next_float(), rng.next_float()};
+            const EmitSample e = sample_Le(c.light, u_pos, u_dir);
             if (e.pdf_dir_w == 0) continue;
             const Vec3f rel = e.ray.o - center;
             const float along = -dot(rel, e.ray.d);  // height of the disk above the centre, toward the light

@@ -160,7 +160,10 @@ TEST(LightPower, EqualsTheEmissionEstimator) {
         Pcg32 rng(test_seed(41), 0);
         MeanSe m;
         for (int k = 0; k < 50000; ++k) {
-            const EmitSample e = sample_Le(light, {rng.next_float(), rng.next_float()}, {rng.next_float(), rng.next_float()});
+            // Drawn in statements of their own: a call's arguments are evaluated in no fixed order.
+            const Vec2f u_pos{rng.next_float(), rng.next_float()};
+            const Vec2f u_dir{rng.next_float(), rng.next_float()};
+            const EmitSample e = sample_Le(light, u_pos, u_dir);
             if (!(e.pdf_pos_a > 0 && e.pdf_dir_w > 0)) { m.add(0); continue; }
             const float cos_w = e.delta_pos ? 1.0f : std::abs(dot(e.n_light, e.ray.d));
             m.add(e.Le.luminance() * cos_w / (e.pdf_pos_a * e.pdf_dir_w));

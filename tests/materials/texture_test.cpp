@@ -57,7 +57,7 @@ TEST(Texture, AgreesBitForBitWithTheModuloLookup) {
     for (auto [w, h] : {std::pair{1, 1}, std::pair{2, 3}, std::pair{7, 5}, std::pair{64, 1}}) {
         const Texture t = make_texture(w, h);
         for (int i = 0; i < 20000; ++i) {
-            const Vec2f uv(u(rng), u(rng));
+            const Vec2f uv{u(rng), u(rng)};  // braces: drawn left to right
             expect_same(t.lookup(uv), reference_lookup(t, uv), uv);
         }
         // Exactly on texel boundaries and period edges, and just below them.
@@ -101,7 +101,7 @@ TEST(Texture, PackingEightBitImagesKeepsEveryLookup) {
     EXPECT_LE(packed.palette.size(), 256u);
     std::uniform_real_distribution<float> u(-3, 3);
     for (int i = 0; i < 20000; ++i) {
-        const Vec2f uv(u(rng), u(rng));
+        const Vec2f uv{u(rng), u(rng)};  // braces: drawn left to right
         expect_same(packed.lookup(uv), t.lookup(uv), uv);
     }
     // 257 distinct values: not packed, and still the same lookups.
@@ -128,14 +128,15 @@ TEST(Texture, LuminanceDifferencesEqualFourLookups) {
     for (auto [w, h] : {std::pair{1, 1}, std::pair{2, 3}, std::pair{7, 5}, std::pair{64, 1}, std::pair{31, 47}}) {
         Texture t;
         t.image = Image(w, h);
-        for (Spectrum& s : t.image.pixels) s = Spectrum(float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f);
+        for (Spectrum& s : t.image.pixels)  // braces: drawn left to right
+            s = Spectrum{float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f};
         Texture packed = t;
         packed.compact();
         ASSERT_TRUE(packed.is_packed());
         const float ds = 0.5f / float(w), dt = 0.5f / float(h);
         auto lum = [&](Vec2f st) { return reference_lookup(t, st).luminance(); };
         std::vector<Vec2f> points;
-        for (int i = 0; i < 5000; ++i) points.emplace_back(u(rng), u(rng));
+        for (int i = 0; i < 5000; ++i) points.push_back({u(rng), u(rng)});
         for (float a : {0.0f, 1.0f, ds, 2 * ds, -1e-7f, std::nextafter(1.0f, 0.0f)})
             for (float b : {0.0f, 1.0f, dt, 2 * dt, -1e-7f}) points.emplace_back(a, b);
         double worst = 0;
