@@ -18,19 +18,36 @@ inline LightSample sample_light(const Scene& scene, const Vec3f& p, float u_ligh
     return sample_Li(scene.lights[size_t(light)], p, u_pos);
 }
 
+/// The same with the numbers drawn from sampler: the 1-D one for the choice (skipped when there
+/// is one light, whose choice no value changes) and the 2-D one for the point (skipped for a light
+/// that does not read it, a point, spot or directional light). The sampler moves three dimensions
+/// on either way, so the image is the one of drawing all three.
+inline LightSample sample_light(const Scene& scene, const Vec3f& p, Sampler& sampler, int& light, float& pick) {
+    float u_light = 0;
+    if (scene.light_sampler.size() > 1) u_light = sampler.get_1d();
+    else sampler.skip(1);
+    light = scene.light_sampler.sample(u_light, pick);
+    if (light < 0 || !(pick > 0)) {
+        sampler.skip(2);
+        return LightSample{};
+    }
+    const Light& chosen = scene.lights[size_t(light)];
+    Vec2f u_pos{0, 0};
+    if (light_uses_position_sample(chosen)) u_pos = sampler.get_2d();
+    else sampler.skip(2);
+    return sample_Li(chosen, p, u_pos);
+}
+
 /// A light sample that can contribute: a density and radiance.
 inline bool usable(const LightSample& ls) { return ls.pdf_w > 0 && !ls.radiance.is_black(); }
 
-/// Adds beta f L w / p for one light sample at `hit` (outgoing direction wo) to L, MIS-weighted
-/// against sampling bsdf with the power heuristic; nothing when the light is hidden. Counts the
-/// shadow ray. Forced inline and accumulating into L: left to the compiler it stays out of line
-/// and costs the path tracer 1% of its instructions.
-[[gnu::always_inline]] inline void add_direct_light(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf,
-                                                   const Vec3f& wo, const Spectrum& beta, float u_light, Vec2f u_pos,
-                                                   Spectrum& L, uint64_t& rays) {
-    int light;
-    float pick;
-    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
+/// Adds beta f L w / p for the light sample ls (of a light chosen with probability pick) at `hit`
+/// (outgoing direction wo) to L, MIS-weighted against sampling bsdf with the power heuristic;
+/// nothing when the light is hidden. Counts the shadow ray. Forced inline and accumulating into
+/// L: left to the compiler it stays out of line and costs the path tracer 1% of its instructions.
+[[gnu::always_inline]] inline void add_light_sample(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf,
+                                                   const Vec3f& wo, const Spectrum& beta, const LightSample& ls,
+                                                   float pick, Spectrum& L, uint64_t& rays) {
     if (!usable(ls)) return;
     Spectrum f = bsdf.eval(wo, ls.wi, Transport::Radiance);
     if (f.is_black()) return;
@@ -40,6 +57,26 @@ inline bool usable(const LightSample& ls) { return ls.pdf_w > 0 && !ls.radiance.
     float light_pdf = ls.pdf_w * pick;
     float w = ls.is_delta ? 1.0f : power_heuristic(light_pdf, bsdf.pdf(wo, ls.wi, Transport::Radiance));
     L += beta * f * ls.radiance * (w / light_pdf);
+}
+
+/// Next-event estimation at `hit` with a light chosen and sampled from u_light and u_pos.
+[[gnu::always_inline]] inline void add_direct_light(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf,
+                                                   const Vec3f& wo, const Spectrum& beta, float u_light, Vec2f u_pos,
+                                                   Spectrum& L, uint64_t& rays) {
+    int light;
+    float pick;
+    const LightSample ls = sample_light(scene, hit.p, u_light, u_pos, light, pick);
+    add_light_sample(scene, hit, bsdf, wo, beta, ls, pick, L, rays);
+}
+
+/// Next-event estimation at `hit` with the light's numbers drawn from sampler (three dimensions).
+[[gnu::always_inline]] inline void add_direct_light(const Scene& scene, const SurfaceHit& hit, const SurfaceBsdf& bsdf,
+                                                   const Vec3f& wo, const Spectrum& beta, Sampler& sampler, Spectrum& L,
+                                                   uint64_t& rays) {
+    int light;
+    float pick;
+    const LightSample ls = sample_light(scene, hit.p, sampler, light, pick);
+    add_light_sample(scene, hit, bsdf, wo, beta, ls, pick, L, rays);
 }
 
 /// f L / p for one light sample at `hit` (outgoing direction wo), shadowed, without MIS: for

@@ -56,19 +56,19 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
         const Vec3f wo = -ray.d;
 
         // ---- next-event estimation
-        if (!bsdf.is_delta() && scene.light_sampler.size() > 0) {
-            float u_light = sampler.get_1d();
-            Vec2f u_pos = sampler.get_2d();
-            add_direct_light(scene, hit, bsdf, wo, beta, u_light, u_pos, L, counters.rays);
-        } else {
-            // Keep the sample dimensions aligned whatever the BSDF.
-            sampler.get_1d();
-            sampler.get_2d();
-        }
+        // Every vertex takes the same seven dimensions (light 1 + 2, BSDF 1 + 2, roulette 1), so
+        // the dimensions stay aligned whatever the BSDF; a number that would not be read is
+        // skipped rather than computed, which leaves the image as it is.
+        if (!bsdf.is_delta() && scene.light_sampler.size() > 0) add_direct_light(scene, hit, bsdf, wo, beta, sampler, L, counters.rays);
+        else sampler.skip(3);
 
         // ---- continue the path by BSDF sampling
-        float u_lobe = sampler.get_1d();
-        Vec2f u_dir = sampler.get_2d();
+        float u_lobe = 0;
+        if (bsdf.uses_lobe_sample()) u_lobe = sampler.get_1d();
+        else sampler.skip(1);
+        Vec2f u_dir{0, 0};
+        if (bsdf.uses_direction_sample()) u_dir = sampler.get_2d();
+        else sampler.skip(2);
         auto bs = bsdf.sample(wo, u_lobe, u_dir, Transport::Radiance);
         if (!bs) break;
         beta *= bs->weight;
@@ -78,11 +78,13 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
         if (bs->is_transmission) eta_scale *= sqr(bs->eta);
 
         // ---- Russian roulette on the throughput (with radiance compression undone)
-        float u_rr = sampler.get_1d();
         if (rr_ && depth + 1 >= rr_depth_) {
+            const float u_rr = sampler.get_1d();
             float q = std::max(0.0f, 1.0f - (beta * eta_scale).max_component());
             if (u_rr < q) break;
             beta = beta / (1 - q);
+        } else {
+            sampler.skip(1);
         }
         if (beta.is_black()) break;
         ray = spawn_ray(hit, bs->wi);

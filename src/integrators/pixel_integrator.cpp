@@ -15,7 +15,10 @@ namespace neumann {
 
 Spectrum CameraPathIntegrator::sample_pixel(int x, int y, int, Sampler& sampler, PixelContext& ctx) const {
     Vec2f offset = ctx.filter.sample_offset(sampler.get_pixel_2d());
-    Vec2f lens = sampler.get_2d();
+    // A pinhole or orthographic camera does not read the lens sample: skipped, not computed.
+    Vec2f lens{0, 0};
+    if (ctx.scene.camera.reads_lens_sample()) lens = sampler.get_2d();
+    else sampler.skip(2);
     Ray ray = ctx.scene.camera.generate_ray({float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y}, lens);
     ++ctx.counters.rays;
     return Li(ctx.scene, ray, sampler, ctx.options, ctx.counters);

@@ -50,6 +50,14 @@ class Sampler {
         }
         return {};
     }
+    /// Moves past n dimensions without computing them, for a draw whose value would not be read:
+    /// the dimensions after it are the ones n calls of get_1d would have left (an independent
+    /// sampler's stream advances alike), so skipping instead of drawing leaves the image unchanged.
+    void skip(int n) {
+        if (kind_ == SamplerKind::Independent)
+            for (int i = 0; i < n; ++i) rng_.next_u32();
+        dimension_ += n;
+    }
     SamplerKind kind() const { return kind_; }
     int samples_per_pixel() const { return spp_; }
 

@@ -64,6 +64,9 @@ class Camera {
     const Vec3f& forward() const { return frame_.n; }
     bool is_pinhole() const { return !is_orthographic() && desc_.aperture_radius <= 0; }
     bool is_orthographic() const { return desc_.projection == Projection::Orthographic; }
+    /// Whether generate_ray reads its lens sample (a thin lens does; a pinhole and an orthographic
+    /// camera do not).
+    bool reads_lens_sample() const { return !is_orthographic() && !is_pinhole(); }
 
   private:
     CameraDesc desc_;

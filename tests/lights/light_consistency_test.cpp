@@ -363,3 +363,26 @@ TEST(LightRobustness, DegenerateInputGivesZeroNotNaN) {
     EXPECT_GT(light_power(bad.back().light).r, 0.0f);
     EXPECT_EQ(light_power(bad[bad.size() - 2].light), Spectrum(0));
 }
+
+// The path tracer skips the 2-D number of a light that does not read it (uses_position_sample
+// false): sound only if no value changes the sample, checked bit for bit. The control: the lights
+// that say they read it see their samples move.
+TEST(LightConsistency, SkippedPositionSampleIsNeverRead) {
+    for (const Case& c : cases()) {
+        Pcg32 rng(test_seed(34), 0);
+        int moved = 0;
+        for (int k = 0; k < 2000; ++k) {
+            const Vec2f u{rng.next_float(), rng.next_float()};
+            const Vec2f u2{rng.next_float(), rng.next_float()};
+            const LightSample a = sample_Li(c.light, c.ref, u), b = sample_Li(c.light, c.ref, u2);
+            const bool same = a.wi == b.wi && a.p_light == b.p_light && a.pdf_w == b.pdf_w && a.distance == b.distance &&
+                              a.radiance.r == b.radiance.r && a.radiance.g == b.radiance.g && a.radiance.b == b.radiance.b;
+            moved += same ? 0 : 1;
+        }
+        if (light_uses_position_sample(c.light)) {
+            EXPECT_GT(moved, 0) << c.name << ": the control saw no effect";
+        } else {
+            EXPECT_EQ(moved, 0) << c.name << ": says it does not read u";
+        }
+    }
+}

@@ -392,3 +392,54 @@ TEST(BsdfPdf, IntegratesToAtMostOne) {
         }
     }
 }
+
+namespace {
+
+bool same_sample(const std::optional<BsdfSample>& a, const std::optional<BsdfSample>& b) {
+    if (a.has_value() != b.has_value()) return false;
+    if (!a) return true;
+    return a->wi == b->wi && a->pdf == b->pdf && a->weight.r == b->weight.r && a->weight.g == b->weight.g &&
+           a->weight.b == b->weight.b && a->is_delta == b->is_delta && a->is_transmission == b->is_transmission;
+}
+
+/// How many of `trials` random (wo, u_lobe, u) give a different sample when u_lobe (lobe = true)
+/// or u (lobe = false) alone is drawn again.
+int samples_moved_by(const Bsdf& b, bool lobe, int trials, uint64_t seed) {
+    Pcg32 rng = Pcg32::stream(test_seed(seed), 0);
+    int moved = 0;
+    for (int i = 0; i < trials; ++i) {
+        const Vec3f wo = wo_from_cos(2 * rng.next_float() - 1);
+        const float ul = rng.next_float(), ul2 = rng.next_float();
+        const Vec2f u{rng.next_float(), rng.next_float()};
+        const Vec2f u2{rng.next_float(), rng.next_float()};
+        for (Transport mode : {Transport::Radiance, Transport::Importance}) {
+            const auto a = bsdf_sample(b, wo, ul, u, mode);
+            const auto c = lobe ? bsdf_sample(b, wo, ul2, u, mode) : bsdf_sample(b, wo, ul, u2, mode);
+            moved += same_sample(a, c) ? 0 : 1;
+        }
+    }
+    return moved;
+}
+
+}  // namespace
+
+// The path tracer skips the numbers a BSDF does not read (uses_lobe_sample, uses_direction_sample
+// false), which is sound only if no value of them changes the sample: checked bit for bit. The
+// control: on the BSDFs that say they read them, the same check sees the samples move.
+TEST(BsdfConsistency, SkippedSampleNumbersAreNeverRead) {
+    for (const NamedBsdf& nb : all_configs()) {
+        const bool lobe = bsdf_uses_lobe_sample(nb.bsdf), dir = bsdf_uses_direction_sample(nb.bsdf);
+        const int by_lobe = samples_moved_by(nb.bsdf, true, 4000, 91), by_dir = samples_moved_by(nb.bsdf, false, 4000, 92);
+        if (!lobe) {
+            EXPECT_EQ(by_lobe, 0) << nb.name << ": says it does not read u_lobe";
+        } else if (nb.name.find(" spec") == std::string::npos) {
+            // (Phong with ks only never picks its diffuse lobe: it reads u_lobe without being moved.)
+            EXPECT_GT(by_lobe, 0) << nb.name << ": the control saw no effect";
+        }
+        if (!dir) {
+            EXPECT_EQ(by_dir, 0) << nb.name << ": says it does not read u";
+        } else {
+            EXPECT_GT(by_dir, 0) << nb.name << ": the control saw no effect";
+        }
+    }
+}
