@@ -45,6 +45,22 @@ inline float next_float_down(float v) {
     return bits_float(ui);
 }
 
+/// next_float_up(v) where direction > 0, next_float_down(v) where direction < 0, v itself where it
+/// is 0 or NaN: bit for bit those functions' results for every v but a NaN, without their branches,
+/// for callers whose directions are as good as random (ray origins pushed off a surface along its
+/// normal's signs, where the branches mispredicted).
+inline float next_float_toward(float v, float direction) {
+    const uint32_t b = float_bits(v);
+    const bool up = direction > 0, negative = (b >> 31) != 0;
+    const bool zero = (b << 1) == 0, inf = (b << 1) == 0xff000000u;
+    // Up, a positive value's bits grow and a negative one's shrink; down, the other way round.
+    const bool grows = up != negative;
+    uint32_t stepped = grows ? b + 1 : b - 1;
+    stepped = zero ? (up ? 1u : 0x80000001u) : stepped;  // from either zero to the smallest denormal
+    stepped = inf && grows ? b : stepped;                // +inf up and -inf down stay
+    return direction > 0 || direction < 0 ? bits_float(stepped) : v;
+}
+
 // Error bound factor for n floating-point operations (Higham's gamma_n, pbrt-v3 3.9).
 inline constexpr float gamma_bound(int n) {
     constexpr float machine_eps = std::numeric_limits<float>::epsilon() * 0.5f;

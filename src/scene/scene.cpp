@@ -382,11 +382,7 @@ Vec3f offset_ray_origin(const Vec3f& p, const Vec3f& p_error, const Vec3f& ng, c
     float d = dot(abs(ng), p_error) + max_component(p_error);
     Vec3f po = p + n * d;
     // Round away from the surface so the offset is never lost.
-    for (int i = 0; i < 3; ++i) {
-        if (n[i] > 0) po[i] = next_float_up(po[i]);
-        else if (n[i] < 0) po[i] = next_float_down(po[i]);
-    }
-    return po;
+    return {next_float_toward(po.x, n.x), next_float_toward(po.y, n.y), next_float_toward(po.z, n.z)};
 }
 
 Ray spawn_ray(const SurfaceHit& hit, const Vec3f& w) {
