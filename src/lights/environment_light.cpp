@@ -37,6 +37,11 @@ Spectrum EnvironmentLight::lookup(const Vec3f& d_local, float* pdf_w) const {
     return scale * bilinear(uv);
 }
 
+Spectrum EnvironmentLight::lookup_world(const Vec3f& d_world, float* pdf_w) const {
+    if (image.empty()) return lookup(d_world, pdf_w);  // reads no direction
+    return lookup(normalize(to_world.inverse().vector(d_world)), pdf_w);
+}
+
 Spectrum EnvironmentLight::bilinear(Vec2f uv) const {
     const int w = image.width, h = image.height;
     if (!(uv.x >= 0 && uv.x <= 1 && uv.y >= 0 && uv.y <= 1)) return {};  // NaN directions
@@ -69,12 +74,12 @@ void EnvironmentLight::prefetch_texels(Vec2f uv) const {
 Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir) const { return Le_infinite(dir, nullptr); }
 
 Spectrum EnvironmentLight::Le_infinite(const Vec3f& dir, float* pdf_w) const {
-    return lookup(normalize(to_world.inverse().vector(dir)), pdf_w);
+    return lookup_world(dir, pdf_w);
 }
 
 float EnvironmentLight::pdf_Li(const Vec3f&, const Vec3f& wi, const Vec3f&, const Vec3f&) const {
     float pdf = 0;
-    lookup(normalize(to_world.inverse().vector(wi)), &pdf);
+    lookup_world(wi, &pdf);
     return pdf;
 }
 
@@ -95,7 +100,7 @@ LightSample EnvironmentLight::sample_Li(const Vec3f& ref_p, Vec2f u) const {
     // Density and radiance are evaluated for the returned direction itself (through the same
     // world-to-local path as pdf_Li and Le_infinite), so later queries for it agree exactly.
     float pdf = 0;
-    s.radiance = lookup(normalize(to_world.inverse().vector(wi)), &pdf);
+    s.radiance = lookup_world(wi, &pdf);
     if (!(pdf > 0)) return LightSample{};
     s.pdf_w = pdf;
     s.wi = wi;

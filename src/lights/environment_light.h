@@ -66,6 +66,8 @@ struct EnvironmentLight {
     // Radiance toward the unit local direction d_local and, if asked, the solid-angle density of
     // sampling it: the one place both are computed.
     Spectrum lookup(const Vec3f& d_local, float* pdf_w) const;
+    /// lookup() of a world direction: a constant map skips the change of frame it does not read.
+    Spectrum lookup_world(const Vec3f& d_world, float* pdf_w) const;
     // Starts loading the image rows that a lookup at uv will read.
     void prefetch_texels(Vec2f uv) const;
 };
