@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include "accel/instance_bvh.h"
+#include "core/parallel.h"
 
 namespace neumann {
 
@@ -81,6 +82,14 @@ void Scene::finalize(AccelKind accel_kind) {
     }
     accel_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     has_vertex_normals_ = any_nonzero(normals);
+    // Each hit on a world triangle reads its normal instead of computing it (in double, with a
+    // square root and three divisions): 12 bytes a triangle, fetched beside the vertex positions.
+    geometric_normals_.resize(indices.size() / 3);
+    parallel_for(0, int64_t(geometric_normals_.size()), [&](int64_t t) {
+        const uint32_t* idx = &indices[size_t(t) * 3];
+        const bool valid = idx[0] < positions.size() && idx[1] < positions.size() && idx[2] < positions.size();
+        geometric_normals_[size_t(t)] = valid ? geometric_normal(positions[idx[0]], positions[idx[1]], positions[idx[2]]) : Vec3f(0, 0, 1);
+    }, 4096);
     material_flags_.assign(materials.size(), 0);
     for (size_t i = 0; i < materials.size(); ++i) {
         const Material& m = materials[i];
@@ -211,6 +220,16 @@ Scene::HitTriangle Scene::hit_triangle(const Hit& h) const {
     return tri;
 }
 
+Vec3f geometric_normal(const Vec3f& p0, const Vec3f& p1, const Vec3f& p2) {
+    // In double: for a 1e-12-sized triangle the cross product is 1e-24, and its squared length
+    // underflows in float (the spawned rays then leave along a wrong normal).
+    const double e1x = double(p1.x) - p0.x, e1y = double(p1.y) - p0.y, e1z = double(p1.z) - p0.z;
+    const double e2x = double(p2.x) - p0.x, e2y = double(p2.y) - p0.y, e2z = double(p2.z) - p0.z;
+    const double nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
+    const double ng_len = std::sqrt(nx * nx + ny * ny + nz * nz);
+    return ng_len > 0 ? Vec3f(float(nx / ng_len), float(ny / ng_len), float(nz / ng_len)) : Vec3f(0, 0, 1);
+}
+
 bool Scene::is_cutout(const Hit& h) const {
     const uint32_t mi = hit_material(h);
     if (!(material_flags_[mi] & k_cutout)) return false;
@@ -308,14 +327,12 @@ bool Scene::intersect(const Ray& ray, SurfaceHit& hit) const {
         hit.p = in.object_to_world.point(q);
         hit.p_error = transformed_point_error(in.object_to_world, q, q_error);
     }
-    // The normal in double: for a 1e-12-sized triangle the cross product is 1e-24, and its squared
-    // length underflows in float (the spawned rays then leave along a wrong normal).
-    const double e1x = double(p1.x) - p0.x, e1y = double(p1.y) - p0.y, e1z = double(p1.z) - p0.z;
-    const double e2x = double(p2.x) - p0.x, e2y = double(p2.y) - p0.y, e2z = double(p2.z) - p0.z;
-    const double nx = e1y * e2z - e1z * e2y, ny = e1z * e2x - e1x * e2z, nz = e1x * e2y - e1y * e2x;
-    const double ng_len = std::sqrt(nx * nx + ny * ny + nz * nz);
-    hit.ng = ng_len > 0 ? Vec3f(float(nx / ng_len), float(ny / ng_len), float(nz / ng_len)) : Vec3f(0, 0, 1);
-    if (h.instance != invalid_prim && instances[h.instance].flip_winding) hit.ng = -hit.ng;
+    if (h.instance == invalid_prim) {
+        hit.ng = geometric_normals_[h.prim];
+    } else {
+        hit.ng = geometric_normal(p0, p1, p2);
+        if (instances[h.instance].flip_winding) hit.ng = -hit.ng;
+    }
     Vec3f ns = hit.ng;
     if (tri.has_normals) {
         Vec3f n = b0 * tri.n[0] + b1 * tri.n[1] + b2 * tri.n[2];

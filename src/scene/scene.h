@@ -123,9 +123,14 @@ class Scene {
     std::unique_ptr<Accel> accel_;
     std::unique_ptr<Accel> instance_accel_;
     std::vector<uint8_t> prototype_has_normals_;
+    std::vector<Vec3f> geometric_normals_;  // per world triangle, set by finalize (geometric_normal)
     Bounds3f bounds_;
     bool has_vertex_normals_ = false;  // false: shading normals are the geometric ones
 };
+
+/// The unit normal of triangle (p0, p1, p2) by the right-hand rule, computed in double; (0, 0, 1)
+/// for a degenerate one.
+Vec3f geometric_normal(const Vec3f& p0, const Vec3f& p1, const Vec3f& p2);
 
 /// Offsets p off the surface along ng (towards w) past its error bound, so that rays spawned there
 /// do not hit the surface they leave (pbrt-v3 3.9.5).
