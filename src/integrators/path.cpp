@@ -59,8 +59,10 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
         // Every vertex takes the same seven dimensions (light 1 + 2, BSDF 1 + 2, roulette 1), so
         // the dimensions stay aligned whatever the BSDF; a number that would not be read is
         // skipped rather than computed, which leaves the image as it is.
-        if (!bsdf.is_delta() && scene.light_sampler.size() > 0) add_direct_light(scene, hit, bsdf, wo, beta, sampler, L, counters.rays);
-        else sampler.skip(3);
+        if (!bsdf.is_delta() && scene.light_sampler.size() > 0)
+            add_direct_light(scene, hit, bsdf, wo, beta, sampler, L, counters.rays);
+        else
+            sampler.skip(3);
 
         // ---- continue the path by BSDF sampling
         float u_lobe = 0;
