@@ -68,8 +68,8 @@ Spectrum PathIntegrator::Li(const Scene& scene, const Ray& camera_ray, Sampler& 
         float u_lobe = 0;
         if (bsdf.uses_lobe_sample()) u_lobe = sampler.get_1d();
         else sampler.skip(1);
-        Vec2f u_dir{0, 0};
-        if (bsdf.uses_direction_sample()) u_dir = sampler.get_2d();
+        Vec2f u_dir{0, 0};  // a delta BSDF's directions are fixed by wo
+        if (!bsdf.is_delta()) u_dir = sampler.get_2d();
         else sampler.skip(2);
         auto bs = bsdf.sample(wo, u_lobe, u_dir, Transport::Radiance);
         if (!bs) break;

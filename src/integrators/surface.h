@@ -40,7 +40,6 @@ struct SurfaceBsdf {
         return bsdf_pdf(bsdf, frame.to_local(wo_w), frame.to_local(wi_w), mode);
     }
     bool uses_lobe_sample() const { return bsdf_uses_lobe_sample(bsdf); }
-    bool uses_direction_sample() const { return bsdf_uses_direction_sample(bsdf); }
     /// A sampled direction in world space (wi replaced by its world form); nullopt when inconsistent.
     std::optional<BsdfSample> sample(const Vec3f& wo_w, float u_lobe, Vec2f u, Transport mode) const {
         Vec3f wo = frame.to_local(wo_w);

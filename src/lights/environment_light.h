@@ -37,7 +37,6 @@ struct EnvironmentLight {
     static constexpr bool is_infinite = true;
 
     /// Importance-sampled direction (uniform sphere when constant); distance = infinity.
-    static constexpr bool uses_position_sample = true;  // sample_Li reads u
     LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const;
     /// Density of sample_Li for wi (only wi is read).
     float pdf_Li(const Vec3f& ref_p, const Vec3f& wi, const Vec3f& p_light, const Vec3f& n_light) const;

@@ -18,9 +18,10 @@ using Light = std::variant<PointLight, SpotLight, DirectionalLight, TriangleLigh
 inline LightSample sample_Li(const Light& light, const Vec3f& ref_p, Vec2f u) {
     return std::visit([&](const auto& l) { return l.sample_Li(ref_p, u); }, light);
 }
-/// Whether sample_Li reads u (the delta lights do not): when not, a caller may skip drawing it.
+/// Whether sample_Li reads u: a delta light has its one direction to give and reads none, so a
+/// caller may skip drawing it.
 inline bool light_uses_position_sample(const Light& light) {
-    return std::visit([](const auto& l) { return std::decay_t<decltype(l)>::uses_position_sample; }, light);
+    return std::visit([](const auto& l) { return !std::decay_t<decltype(l)>::is_delta; }, light);
 }
 /// Solid-angle density with which sample_Li from ref_p would pick direction wi hitting the light
 /// at p_light (normal n_light); used for MIS after BSDF sampling hit an emitter. Infinite lights

@@ -13,7 +13,6 @@ struct PointLight {
     static constexpr bool is_delta = true;
     static constexpr bool is_infinite = false;
 
-    static constexpr bool uses_position_sample = false;  // sample_Li reads u
     LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const;
     float pdf_Li(const Vec3f&, const Vec3f&, const Vec3f&, const Vec3f&) const { return 0; }
     Spectrum L_emitted(const Vec3f&, const Vec3f&) const { return {}; }

@@ -21,7 +21,6 @@ struct SphereLight {
     /// Outside the sphere: a uniform direction in the subtended cone, pdf_w = 1 / (2 pi (1 - cos
     /// theta_max)), p_light the nearest hit. Inside (or on) it: a uniform point by area, which carries
     /// the radiance of the inner side (zero unless two-sided).
-    static constexpr bool uses_position_sample = true;  // sample_Li reads u
     LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const;
     /// Density of sample_Li for a direction wi that hits the sphere at p_light (the caller found the
     /// hit; from outside only the cone density is returned, without re-testing the hit).

@@ -20,7 +20,6 @@ struct SpotLight {
     /// start, smoothstep between start and cutoff, 0 outside the cutoff.
     float falloff(float cos_theta) const;
 
-    static constexpr bool uses_position_sample = false;  // sample_Li reads u
     LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const;
     float pdf_Li(const Vec3f&, const Vec3f&, const Vec3f&, const Vec3f&) const { return 0; }
     Spectrum L_emitted(const Vec3f&, const Vec3f&) const { return {}; }

@@ -30,7 +30,6 @@ struct TriangleLight {
 
     /// Uniform point by area; pdf_w = d^2 / (|cos theta_light| area). Points seen from behind a
     /// one-sided triangle keep their density but carry zero radiance.
-    static constexpr bool uses_position_sample = true;  // sample_Li reads u
     LightSample sample_Li(const Vec3f& ref_p, Vec2f u) const {
         LightSample s;
         if (!(area > 0)) return s;

@@ -31,12 +31,10 @@ inline float bsdf_pdf(const Bsdf& b, const Vec3f& wo, const Vec3f& wi, Transport
 inline std::optional<BsdfSample> bsdf_sample(const Bsdf& b, const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) {
     return std::visit([&](const auto& x) { return x.sample(wo, u_lobe, u, mode); }, b);
 }
-/// Whether bsdf_sample reads u_lobe, and u: when not, a caller may skip drawing them.
+/// Whether bsdf_sample reads u_lobe: when not, a caller may skip drawing it. (It reads u unless
+/// the BSDF is a delta, whose directions wo fixes.)
 inline bool bsdf_uses_lobe_sample(const Bsdf& b) {
     return std::visit([](const auto& x) { return std::decay_t<decltype(x)>::uses_lobe_sample; }, b);
-}
-inline bool bsdf_uses_direction_sample(const Bsdf& b) {
-    return std::visit([](const auto& x) { return std::decay_t<decltype(x)>::uses_direction_sample; }, b);
 }
 /// Every lobe is a Dirac delta (eval and pdf are always zero).
 inline bool bsdf_is_delta(const Bsdf& b) {

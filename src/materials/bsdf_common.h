@@ -24,9 +24,9 @@ struct BsdfSample {
 //   Spectrum eval(const Vec3f& wo, const Vec3f& wi, Transport mode) const;  // f(wo, wi) * |cos theta_i|; 0 for delta lobes
 //   float pdf(const Vec3f& wo, const Vec3f& wi, Transport mode) const;      // solid angle; 0 for delta lobes
 //   std::optional<BsdfSample> sample(const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) const;
-//   static constexpr bool uses_lobe_sample, uses_direction_sample;  // whether sample() reads u_lobe
-//                                   // and u at all (false only when no value could change its result:
-//                                   // materials_test checks it), so a sampler may skip those draws
+//   static constexpr bool uses_lobe_sample;  // whether sample() reads u_lobe at all (false only
+//                                   // when no value could change its result: materials_test checks
+//                                   // it), so a sampler may skip that draw; u is read unless is_delta()
 //   bool is_delta() const;          // every lobe is a Dirac delta (mirror, smooth glass)
 //   bool has_transmission() const;
 //   bool has_delta_lobe() const;    // at least one lobe is a Dirac delta (smooth plastic)

@@ -19,7 +19,7 @@ struct Lambert {
         if (!same_hemisphere(wo, wi)) return 0;
         return abs_cos_theta(wi) * inv_pi;
     }
-    static constexpr bool uses_lobe_sample = false, uses_direction_sample = true;
+    static constexpr bool uses_lobe_sample = false;
     std::optional<BsdfSample> sample(const Vec3f& wo, float, Vec2f u, Transport) const {
         if (wo.z == 0) return std::nullopt;
         Vec3f wi = square_to_cosine_hemisphere(u);

@@ -10,7 +10,7 @@ struct Mirror {
 
     Spectrum eval(const Vec3f&, const Vec3f&, Transport) const { return {}; }
     float pdf(const Vec3f&, const Vec3f&, Transport) const { return 0; }
-    static constexpr bool uses_lobe_sample = false, uses_direction_sample = false;
+    static constexpr bool uses_lobe_sample = false;
     std::optional<BsdfSample> sample(const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) const;
     bool is_delta() const { return true; }
     bool has_delta_lobe() const { return true; }

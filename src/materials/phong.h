@@ -13,7 +13,7 @@ struct Phong {
 
     Spectrum eval(const Vec3f& wo, const Vec3f& wi, Transport mode) const;
     float pdf(const Vec3f& wo, const Vec3f& wi, Transport mode) const;
-    static constexpr bool uses_lobe_sample = true, uses_direction_sample = true;
+    static constexpr bool uses_lobe_sample = true;
     std::optional<BsdfSample> sample(const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) const;
     bool is_delta() const { return false; }
     bool has_delta_lobe() const { return false; }

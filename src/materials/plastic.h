@@ -17,9 +17,9 @@ struct Plastic {
     /// Non-delta part: the diffuse base, plus the GGX coating lobe when rough.
     Spectrum eval(const Vec3f& wo, const Vec3f& wi, Transport mode) const;
     float pdf(const Vec3f& wo, const Vec3f& wi, Transport mode) const;
+    static constexpr bool uses_lobe_sample = true;
     /// Picks the coating with probability specular_prob(wo), else the base; for a smooth coating the
     /// coating sample is a delta (pdf = that probability, weight = F / probability).
-    static constexpr bool uses_lobe_sample = true, uses_direction_sample = true;
     std::optional<BsdfSample> sample(const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) const;
     bool is_delta() const { return false; }
     bool has_delta_lobe() const { return alpha <= 0; }

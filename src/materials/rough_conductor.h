@@ -15,7 +15,7 @@ struct RoughConductor {
     Spectrum fresnel(float cos_theta) const;
     Spectrum eval(const Vec3f& wo, const Vec3f& wi, Transport mode) const;
     float pdf(const Vec3f& wo, const Vec3f& wi, Transport mode) const;
-    static constexpr bool uses_lobe_sample = false, uses_direction_sample = true;
+    static constexpr bool uses_lobe_sample = false;
     std::optional<BsdfSample> sample(const Vec3f& wo, float u_lobe, Vec2f u, Transport mode) const;
     bool is_delta() const { return false; }
     bool has_delta_lobe() const { return false; }

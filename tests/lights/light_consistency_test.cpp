@@ -364,9 +364,9 @@ TEST(LightRobustness, DegenerateInputGivesZeroNotNaN) {
     EXPECT_EQ(light_power(bad[bad.size() - 2].light), Spectrum(0));
 }
 
-// The path tracer skips the 2-D number of a light that does not read it (uses_position_sample
-// false): sound only if no value changes the sample, checked bit for bit. The control: the lights
-// that say they read it see their samples move.
+// The path tracer skips the 2-D number of a light that does not read it (a delta light,
+// light_uses_position_sample false): sound only if no value changes the sample, checked bit for
+// bit. The control: the lights said to read it see their samples move.
 TEST(LightConsistency, SkippedPositionSampleIsNeverRead) {
     for (const Case& c : cases()) {
         Pcg32 rng(test_seed(34), 0);

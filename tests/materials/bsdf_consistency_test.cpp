@@ -423,12 +423,12 @@ int samples_moved_by(const Bsdf& b, bool lobe, int trials, uint64_t seed) {
 
 }  // namespace
 
-// The path tracer skips the numbers a BSDF does not read (uses_lobe_sample, uses_direction_sample
-// false), which is sound only if no value of them changes the sample: checked bit for bit. The
-// control: on the BSDFs that say they read them, the same check sees the samples move.
+// The path tracer skips the numbers a BSDF does not read (u_lobe where uses_lobe_sample is false,
+// u where the BSDF is a delta), which is sound only if no value of them changes the sample: checked
+// bit for bit. The control: on the BSDFs that read them, the same check sees the samples move.
 TEST(BsdfConsistency, SkippedSampleNumbersAreNeverRead) {
     for (const NamedBsdf& nb : all_configs()) {
-        const bool lobe = bsdf_uses_lobe_sample(nb.bsdf), dir = bsdf_uses_direction_sample(nb.bsdf);
+        const bool lobe = bsdf_uses_lobe_sample(nb.bsdf), dir = !bsdf_is_delta(nb.bsdf);
         const int by_lobe = samples_moved_by(nb.bsdf, true, 4000, 91), by_dir = samples_moved_by(nb.bsdf, false, 4000, 92);
         if (!lobe) {
             EXPECT_EQ(by_lobe, 0) << nb.name << ": says it does not read u_lobe";
