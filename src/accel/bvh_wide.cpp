@@ -1,8 +1,9 @@
-// Collapse of the binary build tree into 8-wide nodes: a node adopts the grandchildren of its
-// largest-area inner child until it has eight children (the greedy collapse of Wald et al. 2008,
-// "Getting Rid of Packets"). Nodes and leaf blocks are laid out depth first, in traversal order.
+// Collapse of the binary build tree into 8-wide nodes, chosen by the SAH over all the ways to do it
+// (dynamic programming, see Collapser). Nodes and leaf blocks are laid out depth first, in
+// traversal order.
 #include "accel/bvh_wide.h"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <fmt/format.h>
@@ -12,39 +13,132 @@
 namespace neumann::detail {
 namespace {
 
+/// The SAH-optimal collapse of a binary tree into nodes of up to eight children, by dynamic
+/// programming over the binary nodes (Ylitie, Karras and Laine 2017, section 3.1). cost(n, i) is
+/// the least expected cost of the subtree of n when it fills at most i slots of its wide parent:
+/// one slot holds n as a wide node of its own or, when it has few enough triangles, as one leaf;
+/// more slots are shared between n's two children. The prices are the binary build's (a node
+/// visit, one test of an 8-triangle block, each weighted by surface area); the greedy collapse
+/// this replaced opened the largest child first whatever it cost.
 class Collapser {
   public:
-    explicit Collapser(const TriangleInput& in, Bvh8& out) : in_(in), out_(out) {}
+    Collapser(const TriangleInput& in, const BvhBuildOptions& options, Bvh8& out)
+        : in_(in), opt_(options), out_(out) {}
 
-    int32_t collapse(const BuildNode& n, int depth) {
-        out_.depth = std::max(out_.depth, depth + 1);
-        const BuildNode* kids[8];
-        int count = 0;
-        if (n.is_leaf()) {
-            kids[count++] = &n;  // a leaf root still gets a node above it
-        } else {
-            kids[count++] = n.kid[0].get();
-            kids[count++] = n.kid[1].get();
+    void collapse_root(const BuildNode& root) {
+        const int32_t r = plan(root);
+        // The root is a wide node in any case, so its one leaf competes with its children alone.
+        Plan& q = plans_[size_t(r)];
+        if (!q.node->is_leaf()) {
+            const Plan& a = plans_[size_t(q.kid[0])];
+            const Plan& b = plans_[size_t(q.kid[1])];
+            q.as_leaf = q.prims <= uint32_t(opt_.max_leaf_size) &&
+                        leaf_cost(q.node->bounds.surface_area(), q.prims) <= a.cost[q.node_split] + b.cost[k_slots - q.node_split];
         }
-        while (count < 8) {
-            int pick = -1;
-            float area = -1;
-            for (int i = 0; i < count; ++i)
-                if (!kids[i]->is_leaf() && kids[i]->bounds.surface_area() > area) {
-                    area = kids[i]->bounds.surface_area();
-                    pick = i;
-                }
-            if (pick < 0) break;
-            // Keep the left-to-right order of the binary tree: replace pick by its two children.
-            const BuildNode* opened = kids[pick];
-            for (int i = count; i > pick + 1; --i) kids[i] = kids[i - 1];
-            kids[pick] = opened->kid[0].get();
-            kids[pick + 1] = opened->kid[1].get();
-            ++count;
+        emit_node(r, 0);
+    }
+
+    size_t leaves_ = 0;
+
+  private:
+    static constexpr int k_slots = 8;
+    // Per binary node: the least cost for 1..8 slots and how it is reached. choice[i] for i >= 2:
+    // 0 = the best for i - 1 slots, k = k slots to the first child and i - k to the second; for
+    // one slot, as_leaf says whether n becomes a leaf or a wide node.
+    struct Plan {
+        const BuildNode* node;
+        int32_t kid[2] = {-1, -1};
+        uint32_t prims = 0;  // triangle references under the node
+        float cost[k_slots + 1];
+        int8_t choice[k_slots + 1];
+        int8_t node_split = 1;  // as a wide node: the first child's share of its eight slots
+        bool as_leaf = false;
+    };
+
+    float leaf_cost(float area, uint32_t prims) const { return area * opt_.block_cost * float(blocks_for(prims)); }
+
+    int32_t plan(const BuildNode& n) {
+        Plan p;
+        p.node = &n;
+        const float area = n.bounds.surface_area();
+        if (n.is_leaf()) {
+            p.prims = uint32_t(n.prims.size());
+            p.as_leaf = true;
+            for (int i = 1; i <= k_slots; ++i) p.cost[i] = leaf_cost(area, p.prims), p.choice[i] = 0;
+            plans_.push_back(p);
+            return int32_t(plans_.size() - 1);
+        }
+        p.kid[0] = plan(*n.kid[0]);
+        p.kid[1] = plan(*n.kid[1]);
+        const Plan& a = plans_[size_t(p.kid[0])];
+        const Plan& b = plans_[size_t(p.kid[1])];
+        p.prims = a.prims + b.prims;
+        // distribute[j]: the best split of j slots between the two children.
+        float distribute[k_slots + 1];
+        int8_t split[k_slots + 1];
+        for (int j = 2; j <= k_slots; ++j) {
+            distribute[j] = infinity;
+            split[j] = 1;
+            for (int k = 1; k < j; ++k) {
+                const float c = a.cost[k] + b.cost[j - k];
+                if (c < distribute[j]) distribute[j] = c, split[j] = int8_t(k);
+            }
+        }
+        p.node_split = split[k_slots];
+        const float as_node = area * opt_.traversal_cost + distribute[k_slots];
+        p.as_leaf = p.prims <= uint32_t(opt_.max_leaf_size) && leaf_cost(area, p.prims) <= as_node;
+        p.cost[1] = p.as_leaf ? leaf_cost(area, p.prims) : as_node;
+        p.choice[1] = 0;
+        for (int i = 2; i <= k_slots; ++i) {
+            if (distribute[i] < p.cost[i - 1]) {
+                p.cost[i] = distribute[i];
+                p.choice[i] = split[i];
+            } else {
+                p.cost[i] = p.cost[i - 1];
+                p.choice[i] = 0;
+            }
+        }
+        plans_.push_back(p);
+        return int32_t(plans_.size() - 1);
+    }
+
+    /// The plans that fill the slots of plan `p` given `slots` of them, left to right.
+    void gather(int32_t p, int slots, int32_t* out, int& count) const {
+        const Plan& q = plans_[size_t(p)];
+        while (slots > 1 && q.choice[slots] == 0) --slots;
+        if (slots == 1) {
+            out[count++] = p;
+            return;
+        }
+        gather(q.kid[0], q.choice[slots], out, count);
+        gather(q.kid[1], slots - q.choice[slots], out, count);
+    }
+
+    /// Appends the triangles of a plan's subtree, each reference once (spatial splits may have
+    /// put pieces of one triangle in two of its leaves).
+    void collect(const BuildNode& n, std::vector<uint32_t>& prims) const {
+        if (n.is_leaf()) {
+            prims.insert(prims.end(), n.prims.begin(), n.prims.end());
+            return;
+        }
+        collect(*n.kid[0], prims);
+        collect(*n.kid[1], prims);
+    }
+
+    int32_t emit_node(int32_t p, int depth) {
+        out_.depth = std::max(out_.depth, depth + 1);
+        const Plan& q = plans_[size_t(p)];
+        int32_t kids[k_slots];
+        int count = 0;
+        if (q.as_leaf) {
+            kids[count++] = p;  // a leaf root still gets a node above it
+        } else {
+            gather(q.kid[0], q.node_split, kids, count);
+            gather(q.kid[1], k_slots - q.node_split, kids, count);
         }
         const int32_t index = int32_t(out_.nodes.size());
         out_.nodes.emplace_back();
-        out_.split_order.push_back(split_order(n));
+        out_.split_order.push_back(split_order(*q.node));
         {
             Bvh8Node& node = out_.nodes.back();
             for (int i = 0; i < 8; ++i) {
@@ -53,27 +147,33 @@ class Collapser {
             }
         }
         for (int i = 0; i < count; ++i) {
-            const BuildNode& k = *kids[i];
+            const Plan& k = plans_[size_t(kids[i])];
             int32_t c;
-            if (k.is_leaf()) {
-                const uint32_t first = append_blocks(out_.blocks, in_, k.prims.data(), k.prims.size());
-                const int nb = blocks_for(k.prims.size());
+            if (k.as_leaf) {
+                const std::vector<uint32_t>* prims = &k.node->prims;
+                if (!k.node->is_leaf()) {  // binary leaves merged into one
+                    merged_.clear();
+                    collect(*k.node, merged_);
+                    std::sort(merged_.begin(), merged_.end());
+                    merged_.erase(std::unique(merged_.begin(), merged_.end()), merged_.end());
+                    prims = &merged_;
+                }
+                const uint32_t first = append_blocks(out_.blocks, in_, prims->data(), prims->size());
+                const int nb = blocks_for(prims->size());
                 if (nb > 15 || first >= (1u << 27)) throw std::length_error("bvh8 leaf encoding overflow");
                 c = ~int32_t((first << 4) | uint32_t(nb));
                 ++leaves_;
             } else {
-                c = collapse(k, depth + 1);
+                c = emit_node(kids[i], depth + 1);
             }
             Bvh8Node& node = out_.nodes[size_t(index)];  // re-fetch: the vector may have grown
             node.child[i] = c;
-            for (int a = 0; a < 3; ++a) { node.b[2 * a][i] = k.bounds.lo[a]; node.b[2 * a + 1][i] = k.bounds.hi[a]; }
+            const Bounds3f& b = k.node->bounds;
+            for (int a = 0; a < 3; ++a) { node.b[2 * a][i] = b.lo[a]; node.b[2 * a + 1][i] = b.hi[a]; }
         }
         return index;
     }
 
-    size_t leaves_ = 0;
-
-  private:
     /// The axis along which the node's two binary children lie apart the most, and which way.
     static uint8_t split_order(const BuildNode& n) {
         if (n.is_leaf()) return 0;
@@ -85,7 +185,10 @@ class Collapser {
     }
 
     const TriangleInput& in_;
+    const BvhBuildOptions opt_;
     Bvh8& out_;
+    std::vector<Plan> plans_;
+    std::vector<uint32_t> merged_;
 };
 
 class WideBvh final : public Accel {
@@ -96,9 +199,7 @@ class WideBvh final : public Accel {
         BinaryBvh tree = build_binary_bvh(in, prims, scene_bvh_options(spatial));
         if (tree.root) {
             bounds_ = tree.root->bounds;
-            Collapser c(in, bvh_);
-            c.collapse(*tree.root, 0);
-            stats_.leaf_count = c.leaves_;
+            bvh_ = collapse_to_bvh8(in, *tree.root, scene_bvh_options(spatial), stats_.leaf_count);
         }
         bvh_.nodes.shrink_to_fit();
         bvh_.split_order.shrink_to_fit();
@@ -140,7 +241,7 @@ class WideBvh final : public Accel {
         const BvhBuildOptions bo = scene_bvh_options(spatial_);
         s.build_cost_model = fmt::format(
             "binned SAH on the binary tree, traversal {:g}, {:g} per started block of 8 triangles, leaves of at most {} "
-            "triangles{}; collapsed to 8-wide nodes",
+            "triangles{}; collapsed to 8-wide nodes of least SAH cost",
             bo.traversal_cost, bo.block_cost, bo.max_leaf_size,
             spatial_ ? fmt::format(", spatial splits (alpha {:g}, duplication budget {:g})", bo.spatial_alpha, bo.duplication_budget) : "");
         if (bvh_.nodes.empty()) return s;
@@ -186,6 +287,14 @@ class WideBvh final : public Accel {
 };
 
 }  // namespace
+
+Bvh8 collapse_to_bvh8(const TriangleInput& in, const BuildNode& root, const BvhBuildOptions& options, size_t& leaves) {
+    Bvh8 out;
+    Collapser c(in, options, out);
+    c.collapse_root(root);
+    leaves = c.leaves_;
+    return out;
+}
 
 std::unique_ptr<Accel> build_wide_bvh(const TriangleInput& input, const AccelOptions& options, bool spatial_splits) {
     return std::make_unique<WideBvh>(input, options, spatial_splits);

@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 #include "accel/accel.h"
+#include "accel/bvh_build.h"
 #include "accel/tri_block.h"
 
 namespace neumann::detail {
@@ -71,6 +72,11 @@ bool bvh8_intersect_avx2_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, Trav
 bool bvh8_occluded_avx2_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
 bool bvh8_intersect_avx512_counted(const Bvh8& bvh, const Ray& ray, Hit& hit, TraversalCounts& counts);
 bool bvh8_occluded_avx512_counted(const Bvh8& bvh, const Ray& ray, TraversalCounts& counts);
+
+/// The 8-wide layout of a binary build tree, collapsed so that its SAH cost (the traversal and
+/// block costs of `options`) is the least of all collapses whose leaves hold at most
+/// `options.max_leaf_size` triangles (bvh_wide.cpp). `leaves` receives the leaf count.
+Bvh8 collapse_to_bvh8(const TriangleInput& in, const BuildNode& root, const BvhBuildOptions& options, size_t& leaves);
 
 std::unique_ptr<Accel> build_wide_bvh(const TriangleInput& input, const AccelOptions& options, bool spatial_splits);
 
