@@ -2,6 +2,8 @@
 // the isotropic case).
 #include "materials/microfacet.h"
 
+#include "math/sin_cos.h"
+
 namespace neumann {
 
 float Ggx::D(const Vec3f& wm) const {
@@ -39,8 +41,9 @@ Vec3f Ggx::sample_visible(const Vec3f& w, Vec2f u) const {
     const Vec3f t2 = cross(wh, t1);
     // Uniform point on the projected disk, warped so that the lower half becomes the ellipse that
     // the hemisphere's visible part projects to.
-    const float r = std::sqrt(u.x), phi = two_pi * u.y;
-    float p1 = r * std::cos(phi), p2 = r * std::sin(phi);
+    const float r = std::sqrt(u.x);
+    const SinCos phi = sin_cos_turn(u.y);
+    float p1 = r * phi.cos, p2 = r * phi.sin;
     const float s = 0.5f * (1 + wh.z);
     p2 = (1 - s) * safe_sqrt(1 - p1 * p1) + s * p2;
     const Vec3f nh = p1 * t1 + p2 * t2 + safe_sqrt(1 - p1 * p1 - p2 * p2) * wh;

@@ -1,6 +1,7 @@
 // Warps from the unit square to common domains, each with its density (Shirley & Chiu; pbrt-v4 A.5).
 #pragma once
 #include "math/frame.h"
+#include "math/sin_cos.h"
 
 namespace neumann {
 
@@ -8,10 +9,14 @@ namespace neumann {
 inline Vec2f square_to_disk_concentric(Vec2f u) {
     float ox = 2 * u.x - 1, oy = 2 * u.y - 1;
     if (ox == 0 && oy == 0) return {0, 0};
-    float r, theta;
-    if (std::abs(ox) > std::abs(oy)) { r = ox; theta = (pi / 4) * (oy / ox); }
-    else { r = oy; theta = pi / 2 - (pi / 4) * (ox / oy); }
-    return {r * std::cos(theta), r * std::sin(theta)};
+    // The angle is (pi / 4)(oy / ox), or pi / 2 less (pi / 4)(ox / oy), whose cos and sin are the
+    // sin and cos of (pi / 4)(ox / oy): both within the eighth of a turn of sin_cos_quarter.
+    if (std::abs(ox) > std::abs(oy)) {
+        const SinCos a = sin_cos_quarter((pi / 4) * (oy / ox));
+        return {ox * a.cos, ox * a.sin};
+    }
+    const SinCos a = sin_cos_quarter((pi / 4) * (ox / oy));
+    return {oy * a.sin, oy * a.cos};
 }
 inline float disk_pdf() { return inv_pi; }
 
@@ -26,16 +31,16 @@ inline float cosine_hemisphere_pdf(float cos_theta) { return cos_theta > 0 ? cos
 inline Vec3f square_to_uniform_hemisphere(Vec2f u) {
     float z = u.x;
     float r = safe_sqrt(1 - z * z);
-    float phi = two_pi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    const SinCos phi = sin_cos_turn(u.y);
+    return {r * phi.cos, r * phi.sin, z};
 }
 inline float uniform_hemisphere_pdf() { return inv_two_pi; }
 
 inline Vec3f square_to_uniform_sphere(Vec2f u) {
     float z = 1 - 2 * u.x;
     float r = safe_sqrt(1 - z * z);
-    float phi = two_pi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    const SinCos phi = sin_cos_turn(u.y);
+    return {r * phi.cos, r * phi.sin, z};
 }
 inline float uniform_sphere_pdf() { return inv_four_pi; }
 
@@ -43,8 +48,8 @@ inline float uniform_sphere_pdf() { return inv_four_pi; }
 inline Vec3f square_to_uniform_cone(Vec2f u, float cos_theta_max) {
     float cos_t = (1 - u.x) + u.x * cos_theta_max;
     float sin_t = safe_sqrt(1 - cos_t * cos_t);
-    float phi = two_pi * u.y;
-    return {sin_t * std::cos(phi), sin_t * std::sin(phi), cos_t};
+    const SinCos phi = sin_cos_turn(u.y);
+    return {sin_t * phi.cos, sin_t * phi.sin, cos_t};
 }
 inline float uniform_cone_pdf(float cos_theta_max) { return 1 / (two_pi * (1 - cos_theta_max)); }
 

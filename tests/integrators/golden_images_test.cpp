@@ -36,11 +36,11 @@ struct Golden {
 
 TEST(GoldenImages, PathTracedBundledScenesKeepTheirBits) {
     const Golden goldens[] = {
-        {"cornell-box", 0x1445d7c3d8dd1a67ull},
-        {"cornell-spheres", 0xbb8917449ff56347ull},
-        {"cornell-empty", 0x713bbd89cf287532ull},
-        {"furnace", 0x7082d4e7fee9de64ull},
-        {"teapot", 0xd7403695c9fa9b7eull},
+        {"cornell-box", 0xd49dc4c8512f16e0ull},
+        {"cornell-spheres", 0xeab14603301d6d00ull},
+        {"cornell-empty", 0xff78edce41015a85ull},
+        {"furnace", 0x189a8d9821f178f8ull},
+        {"teapot", 0x32aac282c0e202adull},
     };
     for (const Golden& g : goldens) {
         Diagnostics diag;
