@@ -118,8 +118,9 @@ py::dict stats_dict(const RenderResult& r, const Scene& scene, const char* integ
 /// Runs the render on its own thread with the GIL released; this thread wakes every 50 ms, takes
 /// the GIL, checks for Ctrl-C (signals reach Python only on the main thread) and hands the latest
 /// progress to the callback, so the callback always runs on the thread that called render(). A
-/// callback returning False, raising, or a KeyboardInterrupt cancels the render; what was raised
-/// is raised again once the render has stopped.
+/// callback returning False, raising, or a KeyboardInterrupt cancels the render, and the callback
+/// is not called again while the render winds down; what was raised is raised again once the
+/// render has stopped.
 py::object render(SceneHandle& h, const py::object& progress, std::optional<int> spp, std::optional<double> time_s,
                   std::optional<uint64_t> seed) {
     if (h.rendering.exchange(true)) throw std::logic_error("the scene is already being rendered");
@@ -154,6 +155,7 @@ py::object render(SceneHandle& h, const py::object& progress, std::optional<int>
     auto out = std::make_unique<RenderOutput>();
     std::exception_ptr render_error;
     std::optional<py::error_already_set> raised;
+    bool declined = false;  // the callback returned False
     const Scene& scene = h.scene();
     {
         py::gil_scoped_release release;
@@ -175,13 +177,13 @@ py::object render(SceneHandle& h, const py::object& progress, std::optional<int>
                 finished = done;
                 p.swap(latest);
             }
-            if (raised) continue;  // cancelled already: wait for the render to stop
+            if (raised || declined) continue;  // cancelled already: wait for the render to stop
             py::gil_scoped_acquire acquire;
             try {
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
                 if (p && !progress.is_none()) {
                     const py::object r = progress(progress_dict(*p));
-                    if (r.ptr() == Py_False) h.cancel = true;
+                    if (r.ptr() == Py_False) h.cancel = declined = true;
                 }
             } catch (py::error_already_set& e) {
                 raised.emplace(std::move(e));

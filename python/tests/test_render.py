@@ -164,10 +164,16 @@ def slow_scene():
 def test_returning_false_cancels():
     s = slow_scene()
     calls = []
+
+    def decline(p):
+        calls.append(p)
+        time.sleep(0.2)  # more progress comes meanwhile; a callback that declined never sees it
+        return False
+
     t0 = time.monotonic()
-    r = s.render(progress=lambda p: calls.append(p) or False, time=BUDGET)
+    r = s.render(progress=decline, time=BUDGET)
     assert time.monotonic() - t0 < QUICK
-    assert r.cancelled and r.spp < 1 << 16 and len(calls) >= 1
+    assert r.cancelled and r.spp < 1 << 16 and len(calls) == 1
     assert r.stats["cancelled"] is True
     assert r.image.shape == (256, 256, 3)
 
