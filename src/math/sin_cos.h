@@ -4,6 +4,7 @@
 // path-traced render of SmallVCM's diffuse Cornell box. Both functions stay within 1.2e-7 of the
 // exact values (tests/core/sin_cos_test.cpp), as sincosf does to within rounding.
 #pragma once
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include "math/constants.h"
@@ -24,11 +25,12 @@ inline SinCos sin_cos_quarter(float a) {
     return {a + a * (s * ps), (1 - 0.5f * s) + (s * s) * pc};
 }
 
-/// sin and cos of 2 pi u for u in [0, 1]. The nearest quarter turn q is taken out exactly (4u - q
-/// has no rounding error), what is left is at most an eighth of a turn, and the quarter turn then
-/// swaps and negates the two: without branches, since q is as random as u.
+/// sin and cos of 2 pi u for u in [0, 1] (u outside is clamped to it, NaN taken as 0, so that the
+/// conversion to an integer is always defined). The nearest quarter turn q is taken out exactly
+/// (4u - q has no rounding error), what is left is at most an eighth of a turn, and the quarter
+/// turn then swaps and negates the two: without branches, since q is as random as u.
 inline SinCos sin_cos_turn(float u) {
-    const float t = 4 * u;
+    const float t = 4 * std::min(std::max(0.0f, u), 1.0f);
     const uint32_t q = uint32_t(int32_t(t + 0.5f));  // t >= 0: truncation is the floor
     const SinCos r = sin_cos_quarter((t - float(int32_t(q))) * (pi / 2));
     const uint32_t swap = 0u - (q & 1u);  // odd quarter turns exchange sin and cos

@@ -42,9 +42,9 @@ TEST(SinCos, TurnWithinItsBoundOfTheExactValues) {
     // The edges of each quarter and of the turn, where the reduction changes its quarter turn.
     for (int q = 0; q <= 8; ++q) {
         float u = float(q) / 8;
-        for (int step = 0; step < 64; ++step) { check(u); u = std::nextafter(u, 2.0f); }
+        for (int step = 0; step < 64 && u <= 1; ++step) { check(u); u = std::nextafter(u, 2.0f); }
         u = float(q) / 8;
-        for (int step = 0; step < 64; ++step) { check(u); u = std::nextafter(u, -1.0f); }
+        for (int step = 0; step < 64 && u >= 0; ++step) { check(u); u = std::nextafter(u, -1.0f); }
     }
     EXPECT_LT(worst, 1.2e-7);  // measured: 1.06e-7, the rounding of the reduced angle included
     EXPECT_EQ(sin_cos_turn(0).cos, 1.0f);
@@ -52,6 +52,10 @@ TEST(SinCos, TurnWithinItsBoundOfTheExactValues) {
     EXPECT_EQ(sin_cos_turn(0.5f).cos, -1.0f);
     EXPECT_EQ(sin_cos_turn(0.75f).sin, -1.0f);
     EXPECT_EQ(sin_cos_turn(1).cos, 1.0f);
+    // Outside [0, 1]: clamped, NaN as 0 (no undefined conversion to an integer).
+    EXPECT_EQ(sin_cos_turn(-3).cos, 1.0f);
+    EXPECT_EQ(sin_cos_turn(1e30f).cos, 1.0f);
+    EXPECT_EQ(sin_cos_turn(std::nanf("")).cos, 1.0f);
 }
 
 }  // namespace
