@@ -32,9 +32,8 @@ LightSample SphereLight::sample_Li(const Vec3f& ref_p, Vec2f u) const {
         const float omc = u.x * omc_max;  // 1 - cos(theta), uniform in [0, 1 - cos theta_max)
         const float cos_t = 1 - omc;
         const float sin_t = safe_sqrt(omc * (2 - omc));
-        const SinCos phi = sin_cos_turn(u.y);
         const Frame frame(dc / dist_c);
-        const Vec3f wi = normalize(frame.to_world({sin_t * phi.cos, sin_t * phi.sin, cos_t}));
+        const Vec3f wi = normalize(frame.to_world(spherical_direction(sin_t, cos_t, sin_cos_turn(u.y))));
         // Nearest intersection along wi; the root is clamped at the silhouette, where it is tangent.
         const float t = dist_c * cos_t - safe_sqrt(sqr(radius) - dist2_c * sqr(sin_t));
         const Vec3f n = normalize(ref_p + wi * t - center);

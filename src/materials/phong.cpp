@@ -50,8 +50,7 @@ std::optional<BsdfSample> Phong::sample(const Vec3f& wo_in, float u_lobe, Vec2f 
         const float cos_a = std::pow(u.x, 1 / (n + 1));
         const float sin_a = safe_sqrt(1 - cos_a * cos_a);
         const Frame lobe(detail::reflect_z(wo));
-        const SinCos phi = sin_cos_turn(u.y);
-        wi = normalize(lobe.to_world({sin_a * phi.cos, sin_a * phi.sin, cos_a}));
+        wi = normalize(lobe.to_world(spherical_direction(sin_a, cos_a, sin_cos_turn(u.y))));
     }
     if (wi.z <= 0) return std::nullopt;  // the lobe's part below the surface is lost
     BsdfSample s;

@@ -1,6 +1,7 @@
 // Orthonormal frames: local shading coordinates with z along the normal.
 // Basis construction after Duff et al., "Building an Orthonormal Basis, Revisited" (JCGT 2017).
 #pragma once
+#include "math/sin_cos.h"
 #include "math/vec.h"
 
 namespace neumann {
@@ -32,8 +33,10 @@ inline float tan2_theta(const Vec3f& w) { return sin2_theta(w) / cos2_theta(w); 
 inline float cos_phi(const Vec3f& w) { float st = sin_theta(w); return st == 0 ? 1 : clamp(w.x / st, -1.0f, 1.0f); }
 inline float sin_phi(const Vec3f& w) { float st = sin_theta(w); return st == 0 ? 0 : clamp(w.y / st, -1.0f, 1.0f); }
 inline bool same_hemisphere(const Vec3f& a, const Vec3f& b) { return a.z * b.z > 0; }
-inline Vec3f spherical_direction(float sin_t, float cos_t, float phi) {
-    return {clamp(sin_t, -1.0f, 1.0f) * std::cos(phi), clamp(sin_t, -1.0f, 1.0f) * std::sin(phi), clamp(cos_t, -1.0f, 1.0f)};
+/// The direction of polar angle theta and azimuth phi, given their sines and cosines.
+inline Vec3f spherical_direction(float sin_t, float cos_t, SinCos phi) {
+    const float s = clamp(sin_t, -1.0f, 1.0f);
+    return {s * phi.cos, s * phi.sin, clamp(cos_t, -1.0f, 1.0f)};
 }
 
 }  // namespace neumann

@@ -1,7 +1,6 @@
 // Warps from the unit square to common domains, each with its density (Shirley & Chiu; pbrt-v4 A.5).
 #pragma once
 #include "math/frame.h"
-#include "math/sin_cos.h"
 
 namespace neumann {
 
@@ -31,16 +30,14 @@ inline float cosine_hemisphere_pdf(float cos_theta) { return cos_theta > 0 ? cos
 inline Vec3f square_to_uniform_hemisphere(Vec2f u) {
     float z = u.x;
     float r = safe_sqrt(1 - z * z);
-    const SinCos phi = sin_cos_turn(u.y);
-    return {r * phi.cos, r * phi.sin, z};
+    return spherical_direction(r, z, sin_cos_turn(u.y));
 }
 inline float uniform_hemisphere_pdf() { return inv_two_pi; }
 
 inline Vec3f square_to_uniform_sphere(Vec2f u) {
     float z = 1 - 2 * u.x;
     float r = safe_sqrt(1 - z * z);
-    const SinCos phi = sin_cos_turn(u.y);
-    return {r * phi.cos, r * phi.sin, z};
+    return spherical_direction(r, z, sin_cos_turn(u.y));
 }
 inline float uniform_sphere_pdf() { return inv_four_pi; }
 
@@ -48,8 +45,7 @@ inline float uniform_sphere_pdf() { return inv_four_pi; }
 inline Vec3f square_to_uniform_cone(Vec2f u, float cos_theta_max) {
     float cos_t = (1 - u.x) + u.x * cos_theta_max;
     float sin_t = safe_sqrt(1 - cos_t * cos_t);
-    const SinCos phi = sin_cos_turn(u.y);
-    return {sin_t * phi.cos, sin_t * phi.sin, cos_t};
+    return spherical_direction(sin_t, cos_t, sin_cos_turn(u.y));
 }
 inline float uniform_cone_pdf(float cos_theta_max) { return 1 / (two_pi * (1 - cos_theta_max)); }
 

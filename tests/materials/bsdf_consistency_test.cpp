@@ -280,8 +280,8 @@ TEST(GgxReference, NormalisationsAndClosedForm) {
     for (float alpha : {0.05f, 0.3f, 0.8f}) {
         const Ggx ggx{alpha};
         for (int i = 0; i < 200; ++i) {
-            const float z = 0.02f + 0.98f * rng.next_float(), phi = two_pi * rng.next_float();
-            const Vec3f w = spherical_direction(safe_sqrt(1 - z * z), z, phi);
+            const float z = 0.02f + 0.98f * rng.next_float(), u_phi = rng.next_float();
+            const Vec3f w = spherical_direction(safe_sqrt(1 - z * z), z, sin_cos_turn(u_phi));
             EXPECT_NEAR(ggx.D(w), g::D(double(w.z), alpha), 2e-5 * g::D(double(w.z), alpha)) << "alpha " << alpha << " z " << z;
             EXPECT_NEAR(ggx.lambda(w), g::lambda(double(w.z), alpha), 2e-5 * (1 + g::lambda(double(w.z), alpha))) << "alpha " << alpha;
         }
